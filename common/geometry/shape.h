@@ -1,0 +1,64 @@
+#pragma once
+// A Shape is an immutable parametric surface over (u, v) in [0,1]^2, already placed in
+// camera space. The pipeline works on pieces of it (a ParamRange); splitting a piece
+// halves its range, so a shape is shared by every piece cut from it.
+#include <string>
+#include <vector>
+
+#include "common/core/box.h"
+#include "common/core/math.h"
+#include "common/rib/params.h"
+
+namespace reyes {
+
+struct ParamRange {
+  double u0 = 0, u1 = 1, v0 = 0, v1 = 1;
+  // Parameter of vertex i of n along u (endpoints exact, so neighbours share vertices).
+  double u_at(int i, int n) const { return i == n ? u1 : u0 + (u1 - u0) * (double(i) / n); }
+  double v_at(int j, int n) const { return j == n ? v1 : v0 + (v1 - v0) * (double(j) / n); }
+};
+
+// How a primitive variable varies over the shape's parameter square.
+enum class VarInterp {
+  Constant,  // one value
+  Bilinear,  // four corner values: (0,0) (1,0) (0,1) (1,1)
+  Bicubic,   // sixteen Bezier control values, row-major in v then u
+};
+
+struct ShapeVar {
+  std::string name;
+  ParamType type = ParamType::Float;
+  int components = 1;
+  VarInterp interp = VarInterp::Constant;
+  std::vector<float> data;  // components x (1 | 4 | 16)
+};
+
+struct SurfaceSamples {
+  std::vector<Vec3> P, dPdu, dPdv;
+};
+
+class Shape {
+ public:
+  virtual ~Shape() = default;
+  virtual const char* kind() const = 0;
+  // A camera-space box that holds every point of the surface over `r`.
+  virtual Box3 bound(const ParamRange& r) const = 0;
+  // Positions and analytic derivatives at the (nu+1) x (nv+1) vertices of `r`, camera space,
+  // row-major in v then u. Derivatives are with respect to the shape's own (u, v).
+  virtual void eval(const ParamRange& r, int nu, int nv, SurfaceSamples& out) const = 0;
+
+  std::vector<ShapeVar> vars;
+  // True when the geometric normal dPdu x dPdv points inward (Orientation, handedness).
+  bool flip_normal = false;
+  // The shape's (u, v) as seen by shaders: a sub-patch of a mesh covers part of [0,1]^2.
+  ParamRange uv_window;
+};
+
+// Evaluates a variable at the vertices of `r` into out[(j*(nu+1)+i)*components + c].
+void eval_shape_var(const ShapeVar& var, const ParamRange& r, int nu, int nv, float* out);
+
+// Box of sample points over the range, grown by a curvature margin estimated from second
+// differences; for smooth surfaces whose curvature varies slowly (quadrics).
+Box3 sampled_bound(const Shape& shape, const ParamRange& r, int n);
+
+}  // namespace reyes

@@ -1,0 +1,121 @@
+#include "common/image/image_writer.h"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "common/core/sample_hash.h"
+
+namespace reyes {
+
+
+std::string display_format(const DisplaySpec& d, const std::string& path) {
+  if (d.type == "tiff" || d.type == "zfile") return "tiff";
+  if (d.type == "openexr" || d.type == "exr") return "openexr";
+  if (d.type == "png") return "png";
+  if (d.type == "jpeg") return "jpeg";
+  if (d.type == "targa") return "targa";
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".exr") return "openexr";
+  if (ext == ".png") return "png";
+  if (ext == ".jpg" || ext == ".jpeg") return "jpeg";
+  if (ext == ".tga") return "targa";
+  return "tiff";
+}
+
+void write_display(const FrameImage& image, const DisplaySpec& d, const Options& opt,
+                   const std::string& path) {
+  const std::string format = display_format(d, path);
+  std::vector<int> chans;  // 0..3 rgba, 4 z
+  std::vector<std::string> names;
+  const std::string mode = d.type == "zfile" ? "z" : d.mode;
+  if (mode.find("rgb") != std::string::npos) {
+    chans = {0, 1, 2};
+    names = {"R", "G", "B"};
+  }
+  if (mode.find('a') != std::string::npos) {
+    chans.push_back(3);
+    names.push_back("A");
+  }
+  if (mode.find('z') != std::string::npos) {
+    chans.push_back(4);
+    names.push_back("Z");
+  }
+  QuantizeSpec q = d.quantize.value_or(opt.quantize_rgba);
+  const bool depth_only = chans.size() == 1 && chans[0] == 4;
+  bool as_float = format == "openexr" || depth_only || q.is_float() ||
+                  (mode.find('z') != std::string::npos && format == "tiff");
+  if (format == "png" || format == "jpeg" || format == "targa") as_float = false;
+  if (!as_float && q.is_float()) q = QuantizeSpec{};
+  const PixelRect& R = image.rect();
+  const int W = R.width(), H = R.height(), C = static_cast<int>(chans.size());
+  OIIO::TypeDesc type = as_float ? OIIO::TypeDesc::FLOAT
+                                 : (q.one > 255.0f ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+  OIIO::ImageSpec spec(W, H, C, type);
+  spec.channelnames = names;
+  if (mode.find('a') != std::string::npos) spec.alpha_channel = static_cast<int>(std::find(chans.begin(), chans.end(), 3) - chans.begin());
+  if (mode.find('z') != std::string::npos) spec.z_channel = static_cast<int>(std::find(chans.begin(), chans.end(), 4) - chans.begin());
+  spec.full_x = 0;
+  spec.full_y = 0;
+  spec.x = 0;
+  spec.y = 0;
+  if (auto it = d.string_params.find("compression"); it != d.string_params.end())
+    spec.attribute("compression", it->second);
+  spec.attribute("Software", "reyes-farm");
+
+  const uint32_t seed = mix32(0xd17u + static_cast<uint32_t>(opt.frame_number));
+  std::vector<float> fdata;
+  std::vector<uint16_t> idata;
+  if (as_float) fdata.resize(size_t(W) * H * C);
+  else idata.resize(size_t(W) * H * C);
+  const float inv_gamma = 1.0f / opt.gamma;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      size_t p = size_t(y) * W + x;
+      for (int c = 0; c < C; ++c) {
+        float v;
+        if (chans[c] == 4) {
+          v = image.z()[p];
+          if (!std::isfinite(v)) v = std::numeric_limits<float>::max();
+        } else {
+          v = image.rgba()[p * 4 + chans[c]];
+          if (chans[c] < 3) {
+            v *= opt.gain;
+            if (opt.gamma != 1.0f && v > 0.0f) v = std::pow(v, inv_gamma);
+          }
+        }
+        size_t o = p * C + c;
+        if (as_float || chans[c] == 4) {
+          if (as_float) fdata[o] = v;
+          else idata[o] = static_cast<uint16_t>(std::clamp(v, q.min, q.max));
+          continue;
+        }
+        float dither = 0.0f;
+        if (q.dither != 0.0f) {
+          float u = to_unit_float(sample_hash(seed, R.x0 + x, R.y0 + y, static_cast<uint32_t>(c), 7));
+          dither = q.dither * (2.0f * u - 1.0f);
+        }
+        float qv = std::round(q.one * v + dither);
+        idata[o] = static_cast<uint16_t>(std::clamp(qv, q.min, q.max));
+      }
+    }
+  std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(format);
+  if (!out) throw std::runtime_error(path + ": no OpenImageIO writer for format \"" + format + "\"");
+  if (!out->open(path, spec)) throw std::runtime_error(path + ": " + out->geterror());
+  bool ok;
+  if (as_float) {
+    ok = out->write_image(OIIO::TypeDesc::FLOAT, fdata.data());
+  } else if (type == OIIO::TypeDesc::UINT8) {
+    std::vector<uint8_t> bytes(idata.begin(), idata.end());
+    ok = out->write_image(OIIO::TypeDesc::UINT8, bytes.data());
+  } else {
+    ok = out->write_image(OIIO::TypeDesc::UINT16, idata.data());
+  }
+  if (!ok) throw std::runtime_error(path + ": " + out->geterror());
+  if (!out->close()) throw std::runtime_error(path + ": " + out->geterror());
+}
+
+}  // namespace reyes

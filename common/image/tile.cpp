@@ -1,0 +1,27 @@
+#include "common/image/tile.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace reyes {
+
+FrameImage::FrameImage(const PixelRect& rect)
+    : rect_(rect),
+      rgba_(size_t(rect.width()) * rect.height() * 4, 0.0f),
+      z_(size_t(rect.width()) * rect.height(), std::numeric_limits<float>::infinity()) {}
+
+void FrameImage::place(const Tile& t) {
+  const int W = rect_.width();
+  for (int y = t.rect.y0; y < t.rect.y1; ++y) {
+    if (y < rect_.y0 || y >= rect_.y1) continue;
+    for (int x = t.rect.x0; x < t.rect.x1; ++x) {
+      if (x < rect_.x0 || x >= rect_.x1) continue;
+      size_t src = size_t(y - t.rect.y0) * t.rect.width() + (x - t.rect.x0);
+      size_t dst = size_t(y - rect_.y0) * W + (x - rect_.x0);
+      std::copy_n(&t.rgba[src * 4], 4, &rgba_[dst * 4]);
+      z_[dst] = t.z[src];
+    }
+  }
+}
+
+}  // namespace reyes

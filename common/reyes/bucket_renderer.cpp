@@ -1,0 +1,103 @@
+#include "common/reyes/bucket_renderer.h"
+
+#include <cmath>
+
+#include "common/reyes/dice.h"
+#include "common/reyes/pixel_filter.h"
+#include "common/reyes/resolve.h"
+#include "common/reyes/sample_buffer.h"
+#include "common/reyes/shade.h"
+#include "common/reyes/tess_decision.h"
+
+namespace reyes {
+
+void BucketStats::add(const BucketStats& o) {
+  pieces += o.pieces;
+  splits += o.splits;
+  grids += o.grids;
+  micropolygons_diced += o.micropolygons_diced;
+  micropolygons_sampled += o.micropolygons_sampled;
+  sample_hits += o.sample_hits;
+  fragments_dropped += o.fragments_dropped;
+  eye_culled += o.eye_culled;
+  depth_clamped += o.depth_clamped;
+  used_fragments = used_fragments || o.used_fragments;
+}
+
+namespace {
+
+bool touches(const Box3& raster, const PixelRect& r) {
+  return !(raster.hi.x < r.x0 || raster.hi.y < r.y0 || raster.lo.x >= r.x1 || raster.lo.y >= r.y1);
+}
+
+void split_piece(const Piece& p, TessAction a, std::vector<Piece>& stack, bool eye) {
+  Piece lo = p, hi = p;
+  lo.depth = hi.depth = p.depth + 1;
+  if (eye) lo.eye_splits = hi.eye_splits = p.eye_splits + 1;
+  if (a == TessAction::SplitU) {
+    double mid = 0.5 * (p.range.u0 + p.range.u1);
+    lo.range.u1 = hi.range.u0 = mid;
+  } else {
+    double mid = 0.5 * (p.range.v0 + p.range.v1);
+    lo.range.v1 = hi.range.v0 = mid;
+  }
+  stack.push_back(hi);  // LIFO: `lo` is processed first
+  stack.push_back(lo);
+}
+
+}  // namespace
+
+Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect& bucket,
+                   BucketContext& ctx) {
+  const Options& opt = scene.options;
+  const Camera& cam = scene.camera;
+  const PixelRect region = bucket.grown(filter_apron(opt.filter));
+  std::vector<uint32_t> cand = setup.candidates(region);
+  bool transparent = false;
+  for (uint32_t i : cand) transparent = transparent || scene.primitives[i].maybe_transparent;
+
+  SampleLayout layout{region, opt.xsamples, opt.ysamples};
+  SampleBuffer samples(layout, opt.jitter, setup.seed(), transparent, opt.limits);
+  BucketStats& st = ctx.stats;
+  st.used_fragments = st.used_fragments || transparent;
+
+  std::vector<Piece> stack;
+  Grid grid;
+  for (uint32_t index : cand) {
+    const ScenePrimitive& prim = scene.primitives[index];
+    stack.clear();
+    stack.push_back(Piece{&prim, ParamRange{}, 0});
+    while (!stack.empty()) {
+      Piece piece = stack.back();
+      stack.pop_back();
+      ++st.pieces;
+      Box3 b = piece_bound(piece);
+      if (b.empty() || !b.finite()) continue;
+      if (!cam.perspective() || b.lo.z >= cam.near_clip())
+        if (b.hi.z >= cam.near_clip() && !touches(cam.raster_bound(b), region)) continue;
+      TessDecision d = decide(piece, b, cam, opt.limits);
+      if (d.eye_culled) ++st.eye_culled;
+      if (d.action == TessAction::Cull) continue;
+      if (d.action != TessAction::Dice) {
+        ++st.splits;
+        split_piece(piece, d.action, stack, d.eye_split);
+        continue;
+      }
+      if (d.depth_clamped) ++st.depth_clamped;
+      dice(piece, d.nu, d.nv, grid);
+      ++st.grids;
+      st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
+      shade_grid(scene, *prim.attrs, grid);
+      project_grid(cam, grid);
+      samples.insert(grid, prim.attrs->matte, prim.attrs->smooth_shading, prim.attrs->sides == 1,
+                     cam.near_clip(), cam.far_clip());
+    }
+  }
+  samples.resolve();
+  st.micropolygons_sampled += samples.stats().micropolygons;
+  st.sample_hits += samples.stats().sample_hits;
+  st.fragments_dropped += samples.stats().fragments_dropped;
+  return resolve_tile(samples, bucket, opt.filter);
+}
+
+}  // namespace reyes

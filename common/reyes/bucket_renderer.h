@@ -1,0 +1,28 @@
+#pragma once
+// Renders one bucket from the scene alone: bound -> split -> dice -> shade -> sample ->
+// resolve. No I/O and no globals; the same inputs give the same tile on any machine.
+#include <cstdint>
+
+#include "common/core/diagnostics.h"
+#include "common/image/tile.h"
+#include "common/reyes/frame_setup.h"
+#include "common/scene/scene.h"
+
+namespace reyes {
+
+struct BucketStats {
+  uint64_t pieces = 0, splits = 0, grids = 0, micropolygons_diced = 0;
+  uint64_t micropolygons_sampled = 0, sample_hits = 0, fragments_dropped = 0;
+  uint64_t eye_culled = 0, depth_clamped = 0;
+  bool used_fragments = false;
+  void add(const BucketStats& o);
+};
+
+struct BucketContext {
+  BucketStats stats;
+};
+
+Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect& bucket,
+                   BucketContext& ctx);
+
+}  // namespace reyes

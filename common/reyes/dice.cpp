@@ -1,0 +1,105 @@
+#include "common/reyes/dice.h"
+
+namespace reyes {
+
+namespace {
+
+// Fills zero-length normals (poles, collapsed edges) from a neighbour along v, then u.
+void repair_normals(Grid& g) {
+  const int w = g.nu + 1, h = g.nv + 1;
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      Vec3& n = g.Ng[j * w + i];
+      if (glm::dot(n, n) > 0.0f) continue;
+      for (int r = 1; r < std::max(w, h) && glm::dot(n, n) == 0.0f; ++r) {
+        const int cand[4][2] = {{i, j - r}, {i, j + r}, {i - r, j}, {i + r, j}};
+        for (const auto& c : cand) {
+          if (c[0] < 0 || c[1] < 0 || c[0] >= w || c[1] >= h) continue;
+          const Vec3& m = g.Ng[c[1] * w + c[0]];
+          if (glm::dot(m, m) > 0.0f) {
+            n = m;
+            break;
+          }
+        }
+      }
+    }
+}
+
+}  // namespace
+
+void dice(const Piece& piece, int nu, int nv, Grid& g) {
+  const Shape& shape = *piece.prim->shape;
+  const Attributes& attrs = *piece.prim->attrs;
+  g.nu = nu;
+  g.nv = nv;
+  const int n = g.size();
+  SurfaceSamples s;
+  shape.eval(piece.range, nu, nv, s);
+  g.P = std::move(s.P);
+  g.dPdu = std::move(s.dPdu);
+  g.dPdv = std::move(s.dPdv);
+  g.Ng.resize(n);
+  const float sign = shape.flip_normal ? -1.0f : 1.0f;
+  for (int k = 0; k < n; ++k) {
+    Vec3 c = glm::cross(g.dPdu[k], g.dPdv[k]) * sign;
+    float l = glm::length(c);
+    g.Ng[k] = (l > 0.0f && std::isfinite(l)) ? c / l : Vec3(0.0f);
+  }
+  repair_normals(g);
+  g.N = g.Ng;
+
+  // Shader-visible u, v: the piece's range mapped into the shape's window.
+  const ParamRange& w = shape.uv_window;
+  g.u.resize(n);
+  g.v.resize(n);
+  for (int j = 0; j <= nv; ++j)
+    for (int i = 0; i <= nu; ++i) {
+      int k = j * (nu + 1) + i;
+      g.u[k] = static_cast<float>(w.u0 + (w.u1 - w.u0) * piece.range.u_at(i, nu));
+      g.v[k] = static_cast<float>(w.v0 + (w.v1 - w.v0) * piece.range.v_at(j, nv));
+    }
+  g.du = static_cast<float>((w.u1 - w.u0) * (piece.range.u1 - piece.range.u0) / nu);
+  g.dv = static_cast<float>((w.v1 - w.v0) * (piece.range.v1 - piece.range.v0) / nv);
+  g.s = g.u;
+  g.t = g.v;
+  g.Cs.set_uniform(attrs.color);
+  g.Os.set_uniform(attrs.opacity);
+  g.user.clear();
+
+  std::vector<float> buf;
+  for (const ShapeVar& var : shape.vars) {
+    buf.resize(static_cast<size_t>(n) * var.components);
+    eval_shape_var(var, piece.range, nu, nv, buf.data());
+    auto as_vec3 = [&](std::vector<Vec3>& dst) {
+      dst.resize(n);
+      for (int k = 0; k < n; ++k) dst[k] = Vec3(buf[k * 3], buf[k * 3 + 1], buf[k * 3 + 2]);
+    };
+    if (var.name == "N" && var.components == 3) {
+      as_vec3(g.N);
+    } else if (var.name == "Cs" && var.components == 3) {
+      g.Cs.resize_varying(n);
+      as_vec3(g.Cs.data);
+    } else if (var.name == "Os" && var.components == 3) {
+      g.Os.resize_varying(n);
+      as_vec3(g.Os.data);
+    } else if (var.name == "s" && var.components == 1) {
+      g.s.assign(buf.begin(), buf.end());
+    } else if (var.name == "t" && var.components == 1) {
+      g.t.assign(buf.begin(), buf.end());
+    } else if (var.name == "st" && var.components == 2) {
+      for (int k = 0; k < n; ++k) {
+        g.s[k] = buf[k * 2];
+        g.t[k] = buf[k * 2 + 1];
+      }
+    } else {
+      GridUserVar uv;
+      uv.name = var.name;
+      uv.components = var.components;
+      uv.uniform = var.interp == VarInterp::Constant;
+      uv.data = uv.uniform ? std::vector<float>(buf.begin(), buf.begin() + var.components) : buf;
+      g.user.push_back(std::move(uv));
+    }
+  }
+}
+
+}  // namespace reyes

@@ -1,0 +1,62 @@
+#include "common/reyes/frame_renderer.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+
+namespace reyes {
+
+std::vector<PixelRect> make_buckets(const PixelRect& image, int bw, int bh) {
+  std::vector<PixelRect> out;
+  for (int y = image.y0; y < image.y1; y += bh)
+    for (int x = image.x0; x < image.x1; x += bw)
+      out.push_back({x, y, std::min(x + bw, image.x1), std::min(y + bh, image.y1)});
+  return out;
+}
+
+FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
+  auto t0 = std::chrono::steady_clock::now();
+  const Limits& L = scene.options.limits;
+  int bw = settings.bucket_size.value_or(L.bucket_w), bh = settings.bucket_size.value_or(L.bucket_h);
+  FrameResult result{FrameImage(scene.camera.image_rect()), {}, 0, 0};
+  std::vector<PixelRect> buckets = make_buckets(scene.camera.image_rect(), bw, bh);
+  result.buckets = static_cast<int>(buckets.size());
+  FrameSetup setup(scene);
+  std::mutex mu;
+  std::atomic<int> done{0};
+  std::exception_ptr failure;
+  int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, buckets.size(), 1), [&](const auto& r) {
+      for (size_t i = r.begin(); i != r.end(); ++i) {
+        {
+          std::lock_guard lock(mu);
+          if (failure) return;
+        }
+        try {
+          BucketContext ctx;
+          Tile tile = render_bucket(scene, setup, buckets[i], ctx);
+          std::lock_guard lock(mu);
+          result.image.place(tile);
+          result.stats.add(ctx.stats);
+          int d = ++done;
+          if (settings.progress) settings.progress(d, result.buckets);
+        } catch (...) {
+          std::lock_guard lock(mu);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    });
+  });
+  if (failure) std::rethrow_exception(failure);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace reyes

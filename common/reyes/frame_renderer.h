@@ -1,0 +1,33 @@
+#pragma once
+// Renders a whole frame on one machine: cuts the image into buckets and renders them in
+// parallel on TBB; each tile is placed into the frame image.
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "common/image/tile.h"
+#include "common/reyes/bucket_renderer.h"
+#include "common/scene/scene.h"
+
+namespace reyes {
+
+struct RenderSettings {
+  int threads = 0;                  // 0: all cores
+  std::optional<int> bucket_size;   // overrides Option "limits" "bucketsize"
+  // Called after each bucket with (done, total), from worker threads, serialized.
+  std::function<void(int, int)> progress;
+};
+
+struct FrameResult {
+  FrameImage image;
+  BucketStats stats;
+  int buckets = 0;
+  double seconds = 0;
+};
+
+// Buckets in row order over `image`, each at most bw x bh.
+std::vector<PixelRect> make_buckets(const PixelRect& image, int bw, int bh);
+
+FrameResult render_frame(const Scene& scene, const RenderSettings& settings);
+
+}  // namespace reyes

@@ -1,0 +1,33 @@
+#pragma once
+// Per-frame work shared (read-only) by every bucket: each primitive's raster bound and a
+// coarse spatial index from screen cells to the primitives that may touch them.
+#include <cstdint>
+#include <vector>
+
+#include "common/core/box.h"
+#include "common/scene/scene.h"
+
+namespace reyes {
+
+class FrameSetup {
+ public:
+  explicit FrameSetup(const Scene& scene);
+  // Indices of primitives whose bound may touch `region`, in scene order.
+  std::vector<uint32_t> candidates(const PixelRect& region) const;
+  uint32_t seed() const { return seed_; }
+  // Primitives culled for the whole frame (behind the camera, outside the image, NaN).
+  size_t culled() const { return culled_; }
+
+ private:
+  int cell_of_x(double x) const;
+  int cell_of_y(double y) const;
+
+  PixelRect area_;  // the image plus the widest apron
+  int cell_ = 32, cols_ = 1, rows_ = 1;
+  std::vector<std::vector<uint32_t>> cells_;
+  std::vector<uint32_t> everywhere_;  // straddle the eye plane: no raster bound
+  size_t culled_ = 0;
+  uint32_t seed_ = 0;
+};
+
+}  // namespace reyes

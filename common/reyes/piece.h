@@ -1,0 +1,23 @@
+#pragma once
+// A piece of a primitive: the primitive and the part of its parameter range still to be
+// split or diced.
+#include "common/geometry/shape.h"
+#include "common/scene/scene.h"
+
+namespace reyes {
+
+struct Piece {
+  const ScenePrimitive* prim = nullptr;
+  ParamRange range;
+  int depth = 0;
+  int eye_splits = 0;  // splits made because the piece straddled the eye plane
+};
+
+// The camera-space bound of a piece, grown by the displacement bound.
+inline Box3 piece_bound(const Piece& p) {
+  Box3 b = p.prim->shape->bound(p.range);
+  if (p.prim->attrs->displacement_bound > 0) b.pad(p.prim->attrs->displacement_bound);
+  return b;
+}
+
+}  // namespace reyes

@@ -1,0 +1,11 @@
+#pragma once
+// The RenderMan pixel filters, as functions of the offset (in pixels) from the pixel centre.
+#include "common/scene/options.h"
+
+namespace reyes {
+
+float filter_weight(const FilterSpec& f, float dx, float dy);
+// How many pixels beyond a bucket edge the filter reaches (the sample apron).
+int filter_apron(const FilterSpec& f);
+
+}  // namespace reyes

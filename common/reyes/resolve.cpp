@@ -1,0 +1,70 @@
+#include "common/reyes/resolve.h"
+
+#include <cmath>
+#include <limits>
+
+#include "common/reyes/pixel_filter.h"
+
+namespace reyes {
+
+Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterSpec& filter) {
+  Tile tile;
+  tile.rect = bucket;
+  tile.rgba.assign(tile.pixels() * 4, 0.0f);
+  tile.z.assign(tile.pixels(), std::numeric_limits<float>::infinity());
+  const SampleLayout& L = sb.layout();
+  const int S = L.per_pixel();
+  const int apron = filter_apron(filter);
+  const float hx = 0.5f * filter.xwidth, hy = 0.5f * filter.ywidth;
+  const bool tiny = hx < 0.5f / L.xs && hy < 0.5f / L.ys;  // narrower than a stratum
+  size_t out = 0;
+  for (int y = bucket.y0; y < bucket.y1; ++y)
+    for (int x = bucket.x0; x < bucket.x1; ++x, ++out) {
+      const float cx = x + 0.5f, cy = y + 0.5f;
+      double wsum = 0, r = 0, g = 0, b = 0, a = 0;
+      // Depth: the nearest sample inside the pixel itself.
+      float zmin = std::numeric_limits<float>::infinity();
+      const size_t own = L.pixel_base(x, y);
+      for (int k = 0; k < S; ++k) zmin = std::min(zmin, sb.depth(own + k));
+      if (!tiny) {
+        for (int qy = y - apron; qy <= y + apron; ++qy)
+          for (int qx = x - apron; qx <= x + apron; ++qx) {
+            const size_t base = L.pixel_base(qx, qy);
+            for (int k = 0; k < S; ++k) {
+              const size_t i = base + k;
+              float w = filter_weight(filter, sb.x()[i] - cx, sb.y()[i] - cy);
+              if (w == 0.0f) continue;
+              const Color& c = sb.color(i);
+              const Color& al = sb.alpha(i);
+              wsum += w;
+              r += w * c.r;
+              g += w * c.g;
+              b += w * c.b;
+              a += w * (al.r + al.g + al.b) * (1.0 / 3.0);
+            }
+          }
+      }
+      if (tiny || std::abs(wsum) < 1e-12) {
+        // A filter narrower than the sample spacing: the nearest sample to the centre.
+        size_t best = own;
+        float bd = std::numeric_limits<float>::infinity();
+        for (int k = 0; k < S; ++k) {
+          float dx = sb.x()[own + k] - cx, dy = sb.y()[own + k] - cy;
+          if (dx * dx + dy * dy < bd) bd = dx * dx + dy * dy, best = own + k;
+        }
+        const Color& c = sb.color(best);
+        const Color& al = sb.alpha(best);
+        wsum = 1;
+        r = c.r, g = c.g, b = c.b, a = (al.r + al.g + al.b) / 3.0;
+      }
+      const double inv = 1.0 / wsum;
+      tile.rgba[out * 4 + 0] = static_cast<float>(r * inv);
+      tile.rgba[out * 4 + 1] = static_cast<float>(g * inv);
+      tile.rgba[out * 4 + 2] = static_cast<float>(b * inv);
+      tile.rgba[out * 4 + 3] = static_cast<float>(a * inv);
+      tile.z[out] = zmin;
+    }
+  return tile;
+}
+
+}  // namespace reyes

@@ -1,0 +1,80 @@
+#pragma once
+// The samples of one bucket's sample region (bucket + filter apron) and the hider that
+// fills them from micropolygons. Two storage paths: a plain nearest-depth buffer when
+// everything in the bucket is opaque, and per-sample fragment lists (an A-buffer,
+// composited front to back) when something may be transparent.
+#include <cstdint>
+#include <vector>
+
+#include "common/core/box.h"
+#include "common/reyes/grid.h"
+#include "common/scene/options.h"
+
+namespace reyes {
+
+struct SampleLayout {
+  PixelRect region;  // pixels whose samples are stored
+  int xs = 1, ys = 1;
+  int per_pixel() const { return xs * ys; }
+  size_t count() const { return size_t(region.width()) * region.height() * per_pixel(); }
+  size_t pixel_base(int px, int py) const {
+    return (size_t(py - region.y0) * region.width() + (px - region.x0)) * per_pixel();
+  }
+};
+
+// Sample positions in raster space: stratified, jittered per (seed, pixel, sample index).
+void sample_positions(const SampleLayout& layout, bool jitter, uint32_t seed,
+                      std::vector<float>& x, std::vector<float>& y);
+
+struct HiderStats {
+  uint64_t micropolygons = 0;
+  uint64_t sample_hits = 0;
+  uint64_t fragments_dropped = 0;
+};
+
+class SampleBuffer {
+ public:
+  SampleBuffer(const SampleLayout& layout, bool jitter, uint32_t seed, bool use_fragments,
+               const Limits& limits);
+
+  // Rasterizes every micropolygon of a shaded grid whose raster positions are filled.
+  void insert(const Grid& grid, bool matte, bool smooth, bool backface_cull, double near_clip,
+              double far_clip);
+  // Composites fragment lists; after this, color/alpha/depth hold the final sample values.
+  void resolve();
+
+  const SampleLayout& layout() const { return layout_; }
+  const std::vector<float>& x() const { return x_; }
+  const std::vector<float>& y() const { return y_; }
+  const Color& color(size_t i) const { return color_[i]; }
+  const Color& alpha(size_t i) const { return alpha_[i]; }
+  float depth(size_t i) const { return depth_[i]; }
+  const HiderStats& stats() const { return stats_; }
+  bool uses_fragments() const { return use_fragments_; }
+  size_t memory_bytes() const;
+
+ private:
+  struct Fragment {
+    float z;
+    uint32_t order;
+    int32_t next;
+    bool matte;
+    Color C, O;
+  };
+  void write(size_t i, float z, const Color& C, const Color& O, bool matte);
+
+  SampleLayout layout_;
+  bool use_fragments_;
+  Limits limits_;
+  std::vector<float> x_, y_;
+  std::vector<float> depth_;
+  std::vector<Color> color_, alpha_;
+  // A-buffer: per-sample singly linked lists in one pool.
+  std::vector<int32_t> head_;
+  std::vector<uint16_t> count_;
+  std::vector<Fragment> pool_;
+  uint32_t order_ = 0;
+  HiderStats stats_;
+};
+
+}  // namespace reyes

@@ -1,0 +1,82 @@
+#include "common/reyes/tess_decision.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace reyes {
+
+namespace {
+
+// Raster-space lengths of the piece along u and along v, from a coarse test grid:
+// the longest row (u) and the longest column (v).
+void raster_lengths(const Piece& piece, const Camera& camera, double& lu, double& lv) {
+  constexpr int n = 4;
+  SurfaceSamples s;
+  piece.prim->shape->eval(piece.range, n, n, s);
+  DVec3 r[(n + 1) * (n + 1)];
+  for (int k = 0; k < (n + 1) * (n + 1); ++k) r[k] = camera.raster_from_camera(DVec3(s.P[k]));
+  lu = lv = 0.0;
+  for (int j = 0; j <= n; ++j) {
+    double row = 0, col = 0;
+    for (int i = 0; i < n; ++i) {
+      row += glm::length(glm::dvec2(r[j * (n + 1) + i + 1]) - glm::dvec2(r[j * (n + 1) + i]));
+      col += glm::length(glm::dvec2(r[(i + 1) * (n + 1) + j]) - glm::dvec2(r[i * (n + 1) + j]));
+    }
+    lu = std::max(lu, row);
+    lv = std::max(lv, col);
+  }
+  if (!std::isfinite(lu)) lu = 1e30;
+  if (!std::isfinite(lv)) lv = 1e30;
+}
+
+TessAction split_longer(const Piece& p, double lu, double lv) {
+  if (lu == lv) return (p.range.u1 - p.range.u0) >= (p.range.v1 - p.range.v0) ? TessAction::SplitU : TessAction::SplitV;
+  return lu > lv ? TessAction::SplitU : TessAction::SplitV;
+}
+
+}  // namespace
+
+TessDecision decide(const Piece& piece, const Box3& b, const Camera& camera, const Limits& limits) {
+  TessDecision d;
+  if (b.empty() || !b.finite()) return d;  // NaN or Inf positions: nothing to render
+  if (b.hi.z < camera.near_clip() || b.lo.z > camera.far_clip()) return d;
+  if (camera.perspective() && b.lo.z < camera.near_clip()) {
+    // Straddles the near plane: points at or behind the eye cannot be projected.
+    if (piece.eye_splits >= limits.eyesplits || piece.depth >= limits.max_split_depth) {
+      d.eye_culled = true;
+      return d;
+    }
+    // Split across the direction that moves most in depth: test both halves' z extents.
+    SurfaceSamples s;
+    piece.prim->shape->eval(piece.range, 2, 2, s);
+    double dzu = std::abs(s.P[2].z - s.P[0].z) + std::abs(s.P[8].z - s.P[6].z);
+    double dzv = std::abs(s.P[6].z - s.P[0].z) + std::abs(s.P[8].z - s.P[2].z);
+    d.action = dzu >= dzv ? TessAction::SplitU : TessAction::SplitV;
+    d.eye_split = true;
+    return d;
+  }
+  double lu, lv;
+  raster_lengths(piece, camera, lu, lv);
+  const double side = std::sqrt(std::max(1e-6f, piece.prim->attrs->shading_rate));
+  double nu = std::max(1.0, std::ceil(lu / side)), nv = std::max(1.0, std::ceil(lv / side));
+  const double cap = limits.gridsize;
+  if (nu * nv <= cap) {
+    d.action = TessAction::Dice;
+    d.nu = static_cast<int>(nu);
+    d.nv = static_cast<int>(nv);
+    return d;
+  }
+  if (piece.depth >= limits.max_split_depth) {
+    // Too deep to split further: dice as finely as the grid size allows.
+    double scale = std::sqrt(cap / (nu * nv));
+    d.action = TessAction::Dice;
+    d.nu = static_cast<int>(std::clamp(std::floor(nu * scale), 1.0, cap));
+    d.nv = static_cast<int>(std::clamp(std::floor(cap / d.nu), 1.0, cap));
+    d.depth_clamped = true;
+    return d;
+  }
+  d.action = split_longer(piece, lu, lv);
+  return d;
+}
+
+}  // namespace reyes

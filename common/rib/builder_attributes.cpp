@@ -1,0 +1,240 @@
+// SceneBuilder: the attribute stack, shaders and lights.
+#include "common/rib/scene_builder.h"
+#include "common/rib/scene_builder_state.h"
+#include "common/shading/surface_shader.h"
+
+namespace reyes {
+
+namespace {
+double max_scale(const Mat4& m) {
+  double s = 0;
+  for (int c = 0; c < 3; ++c) s = std::max(s, glm::length(DVec3(m[c])));
+  return s;
+}
+}  // namespace
+
+void SceneBuilder::AttributeBegin(const RibRequest&) {
+  st_->blocks.push_back(State::Block::Attribute);
+  st_->stack.push_back(st_->top());
+}
+
+void SceneBuilder::AttributeEnd(const RibRequest& req) {
+  if (st_->blocks.empty() || st_->blocks.back() != State::Block::Attribute)
+    throw SceneError(req.loc, req.name, "without a matching AttributeBegin");
+  st_->blocks.pop_back();
+  st_->stack.pop_back();
+}
+
+static reyes::Color color_arg(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 3, n);
+  return reyes::Color(n[0], n[1], n[2]);
+}
+
+void SceneBuilder::Color(const RibRequest& req) { st_->mut_attrs().color = color_arg(req); }
+
+void SceneBuilder::Opacity(const RibRequest& req) {
+  reyes::Color c = glm::clamp(color_arg(req), reyes::Color(0.0f), reyes::Color(1.0f));
+  st_->mut_attrs().opacity = c;
+}
+
+void SceneBuilder::ShadingRate(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 1, n);
+  if (!(n[0] > 0)) throw SceneError(req.loc, req.name, "shading rate must be positive");
+  st_->mut_attrs().shading_rate = static_cast<float>(std::clamp(n[0], 1e-4, 1e6));
+}
+
+void SceneBuilder::ShadingInterpolation(const RibRequest& req) {
+  std::string s = take_string(req, 0, "interpolation");
+  if (s != "smooth" && s != "constant")
+    throw SceneError(req.loc, req.name, "expected \"constant\" or \"smooth\"");
+  st_->mut_attrs().smooth_shading = s == "smooth";
+}
+
+void SceneBuilder::Sides(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 1, n);
+  if (n[0] != 1 && n[0] != 2) throw SceneError(req.loc, req.name, "sides must be 1 or 2");
+  st_->mut_attrs().sides = static_cast<int>(n[0]);
+}
+
+void SceneBuilder::Orientation(const RibRequest& req) {
+  std::string o = take_string(req, 0, "orientation");
+  // "lh"/"rh" are absolute; "outside"/"inside" are relative to the current handedness.
+  bool flipped = glm::determinant(st_->top().ctm) < 0;
+  if (o == "outside") st_->mut_attrs().orientation_inside = false;
+  else if (o == "inside") st_->mut_attrs().orientation_inside = true;
+  else if (o == "lh") st_->mut_attrs().orientation_inside = flipped;
+  else if (o == "rh") st_->mut_attrs().orientation_inside = !flipped;
+  else throw SceneError(req.loc, req.name, "expected outside, inside, lh or rh");
+}
+
+void SceneBuilder::ReverseOrientation(const RibRequest&) {
+  auto& a = st_->mut_attrs();
+  a.orientation_inside = !a.orientation_inside;
+}
+
+void SceneBuilder::Matte(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 1, n);
+  st_->mut_attrs().matte = n[0] != 0;
+}
+
+void SceneBuilder::Attribute(const RibRequest& req) {
+  std::string name = take_string(req, 0, "attribute name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  if (name == "displacementbound") {
+    double r = p.get_float("sphere", 0.0f);
+    std::string space = p.get_string("coordinatesystem", "object");
+    Mat4 m = st_->top().ctm;
+    if (space == "camera") m = Mat4(1.0);
+    else if (space == "world") m = st_->camera_from_world;
+    else if (space != "object" && space != "shader") {
+      auto it = st_->coordsys.find(space);
+      if (it == st_->coordsys.end())
+        throw SceneError(req.loc, req.name, "unknown coordinate system \"" + space + "\"");
+      m = it->second;
+    }
+    st_->mut_attrs().displacement_bound = std::abs(r) * max_scale(m);
+  } else if (name == "identifier") {
+    st_->mut_attrs().identifier = p.get_string("name", "");
+  } else {
+    for (const Param& prm : p.params()) p.mark_used(prm.name);
+    diag_.warn_once("attribute/" + name,
+                    req.loc.str() + ": Attribute \"" + name + "\" is not supported; ignored");
+  }
+  p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+}
+
+void SceneBuilder::LightSource(const RibRequest& req) {
+  std::string name = take_string(req, 0, "light shader name");
+  std::string handle = take_handle(req, 1);
+  ParamList p = ParamList::parse(req, 2, st_->decls);
+  const Mat4& m = st_->top().ctm;
+  LightShader L;
+  L.name = name;
+  float intensity = p.get_float("intensity", 1.0f);
+  reyes::Color lc = p.get_color("lightcolor", reyes::Color(1.0f));
+  L.color = intensity * lc;
+  bool known = true;
+  if (name == "ambientlight") {
+    L.kind = LightKind::Ambient;
+  } else if (name == "distantlight") {
+    L.kind = LightKind::Distant;
+    DVec3 from = transform_point(m, p.get_point("from", DVec3(0.0)));
+    DVec3 to = transform_point(m, p.get_point("to", DVec3(0, 0, 1)));
+    DVec3 d = to - from;
+    if (glm::length(d) == 0.0) throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
+    L.axis = Vec3(glm::normalize(d));
+  } else if (name == "pointlight") {
+    L.kind = LightKind::Point;
+    L.from = Vec3(transform_point(m, p.get_point("from", DVec3(0.0))));
+  } else if (name == "spotlight") {
+    L.kind = LightKind::Spot;
+    DVec3 from = transform_point(m, p.get_point("from", DVec3(0.0)));
+    DVec3 to = transform_point(m, p.get_point("to", DVec3(0, 0, 1)));
+    if (glm::length(to - from) == 0.0) throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
+    L.from = Vec3(from);
+    L.axis = Vec3(glm::normalize(to - from));
+    float cone = p.get_float("coneangle", static_cast<float>(radians(30.0)));
+    float delta = p.get_float("conedeltaangle", static_cast<float>(radians(5.0)));
+    L.cos_outside = std::cos(cone);
+    L.cos_inside = std::cos(std::max(0.0f, cone - delta));
+    L.beam_distribution = p.get_float("beamdistribution", 2.0f);
+  } else {
+    known = false;
+    diag_.warn_once("light/" + name, req.loc.str() + ": light shader \"" + name +
+                                         "\" is not available (built in: ambientlight, "
+                                         "distantlight, pointlight, spotlight); light ignored");
+  }
+  int index = -1;
+  if (known) {
+    index = static_cast<int>(st_->lights.size());
+    st_->lights.push_back(L);
+    p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  }
+  st_->light_handles[handle] = index;
+  if (index >= 0) st_->mut_attrs().lights.push_back(index);
+}
+
+void SceneBuilder::Illuminate(const RibRequest& req) {
+  std::string handle = take_handle(req, 0);
+  std::vector<double> n;
+  take_numbers(req, 1, 1, n);
+  auto it = st_->light_handles.find(handle);
+  if (it == st_->light_handles.end())
+    throw SceneError(req.loc, req.name, "unknown light handle " + handle);
+  if (it->second < 0) return;  // a light that could not be made
+  auto& lights = st_->mut_attrs().lights;
+  auto pos = std::find(lights.begin(), lights.end(), it->second);
+  if (n[0] != 0 && pos == lights.end()) lights.push_back(it->second);
+  if (n[0] == 0 && pos != lights.end()) lights.erase(pos);
+}
+
+void SceneBuilder::Surface(const RibRequest& req) {
+  std::string name = take_string(req, 0, "surface shader name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  auto shader = make_standard_surface(name, p);
+  if (!shader) {
+    diag_.warn_once("surface/" + name,
+                    req.loc.str() + ": surface shader \"" + name +
+                        "\" is not available (built in: constant, matte, metal, shinymetal, "
+                        "plastic, paintedplastic, defaultsurface, null); using defaultsurface");
+    shader = make_standard_surface("defaultsurface", ParamList());
+  } else {
+    p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  }
+  st_->mut_attrs().surface = std::move(shader);
+}
+
+void SceneBuilder::Displacement(const RibRequest& req) {
+  std::string name = take_string(req, 0, "displacement shader name");
+  auto p = std::make_shared<ParamList>(ParamList::parse(req, 1, st_->decls));
+  diag_.warn_once("displacement/" + name,
+                  req.loc.str() + ": displacement shader \"" + name +
+                      "\" recorded but not run (no shading language yet)");
+  st_->mut_attrs().displacement = ShaderBinding{name, std::move(p), req.loc};
+}
+
+void SceneBuilder::Basis(const RibRequest& req) {
+  // Basis ubasis ustep vbasis vstep; each basis is a name or 16 numbers.
+  size_t i = 0;
+  auto read_basis = [&](reyes::Basis& out) {
+    if (i < req.args.size() && req.args[i].is_string()) {
+      auto b = standard_basis(req.args[i].string);
+      if (!b) throw SceneError(req.loc, req.name, "unknown basis \"" + req.args[i].string + "\"");
+      out = *b;
+      ++i;
+    } else {
+      std::vector<double> n;
+      i = take_numbers(req, i, 16, n);
+      std::copy(n.begin(), n.end(), out.m.begin());
+    }
+    std::vector<double> s;
+    i = take_numbers(req, i, 1, s);
+    if (s[0] < 1) throw SceneError(req.loc, req.name, "step must be at least 1");
+    out.step = static_cast<int>(s[0]);
+  };
+  reyes::Basis u, v;
+  read_basis(u);
+  read_basis(v);
+  auto& a = st_->mut_attrs();
+  a.ubasis = u;
+  a.vbasis = v;
+}
+
+void SceneBuilder::MotionBegin(const RibRequest& req) {
+  diag_.warn_once("motion", req.loc.str() +
+                                ": motion blur is not supported yet; MotionBegin blocks use "
+                                "their first time sample");
+  st_->in_motion = true;
+  st_->motion_requests = 0;
+}
+
+void SceneBuilder::MotionEnd(const RibRequest& req) {
+  if (!st_->in_motion) throw SceneError(req.loc, req.name, "without a matching MotionBegin");
+  st_->in_motion = false;
+}
+
+}  // namespace reyes

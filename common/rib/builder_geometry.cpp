@@ -1,0 +1,194 @@
+// SceneBuilder: geometric primitives become shapes in camera space.
+#include "common/geometry/patch_mesh.h"
+#include "common/geometry/polygon_mesh.h"
+#include "common/geometry/primvars.h"
+#include "common/geometry/quadric.h"
+#include "common/rib/scene_builder.h"
+#include "common/rib/scene_builder_state.h"
+
+namespace reyes {
+
+namespace {
+
+std::vector<int> int_array(const RibRequest& req, size_t index, const char* what) {
+  if (index >= req.args.size() || !req.args[index].is_numeric())
+    throw SceneError(req.loc, req.name, std::string("expected ") + what + " (an array of integers)");
+  std::vector<int> out;
+  for (double v : req.args[index].as_numbers()) {
+    if (v != std::floor(v) || std::abs(v) > 2e9)
+      throw SceneError(req.loc, req.name, std::string(what) + " holds a non-integer");
+    out.push_back(static_cast<int>(v));
+  }
+  return out;
+}
+
+}  // namespace
+
+void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes, const RibRequest& req) {
+  const auto& gs = st_->top();
+  bool flip = gs.attrs->orientation_inside != (glm::determinant(gs.ctm) < 0);
+  std::shared_ptr<const Attributes> attrs = gs.attrs;
+  for (const auto& s : shapes) {
+    s->flip_normal = flip;
+    ScenePrimitive p;
+    p.shape = s;
+    p.attrs = attrs;
+    p.maybe_transparent = attrs->maybe_transparent();
+    for (const ShapeVar& v : s->vars)
+      if (v.name == "Os") p.maybe_transparent = true;
+    st_->primitives.push_back(std::move(p));
+  }
+  (void)req;
+}
+
+void SceneBuilder::Quadric(const RibRequest& req) {
+  if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
+  QuadricParams q;
+  std::vector<double> n;
+  size_t next = 0;
+  const std::string& k = req.name;
+  if (k == "Sphere" || k == "Cylinder" || k == "Paraboloid") {
+    next = take_numbers(req, 0, 4, n);
+    q.kind = k == "Sphere" ? QuadricKind::Sphere : k == "Cylinder" ? QuadricKind::Cylinder : QuadricKind::Paraboloid;
+    q.a = n[0], q.b = n[1], q.c = n[2], q.thetamax = n[3];
+  } else if (k == "Cone" || k == "Disk") {
+    next = take_numbers(req, 0, 3, n);
+    q.kind = k == "Cone" ? QuadricKind::Cone : QuadricKind::Disk;
+    q.a = n[0], q.b = n[1], q.thetamax = n[2];
+  } else if (k == "Hyperboloid") {
+    next = take_numbers(req, 0, 7, n);
+    q.kind = QuadricKind::Hyperboloid;
+    q.p1 = DVec3(n[0], n[1], n[2]);
+    q.p2 = DVec3(n[3], n[4], n[5]);
+    q.thetamax = n[6];
+  } else {
+    next = take_numbers(req, 0, 5, n);
+    q.kind = QuadricKind::Torus;
+    q.a = n[0], q.b = n[1], q.c = n[2], q.d = n[3], q.thetamax = n[4];
+  }
+  ParamList p = ParamList::parse(req, next, st_->decls);
+  ClassCounts counts;
+  counts.varying = counts.vertex = counts.facevarying = 4;
+  const Mat4& ctm = st_->top().ctm;
+  auto inputs = collect_primvars(p, counts, ctm, req.loc, req.name);
+  if (q.thetamax == 0.0) return;  // zero sweep: no surface
+  auto shape = std::make_shared<QuadricShape>(q, ctm);
+  CornerIndices idx;
+  idx.varying = idx.vertex = idx.facevarying = {0, 1, 2, 3};
+  for (const auto& in : inputs) shape->vars.push_back(pick_var(in, idx));
+  add_shapes({shape}, req);
+}
+
+void SceneBuilder::Polygon(const RibRequest& req) {
+  if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
+  ParamList p = ParamList::parse(req, 0, st_->decls);
+  const Param* P = p.find("P");
+  if (!P) P = p.find("Pw");
+  if (!P) throw SceneError(req.loc, req.name, "no \"P\" given");
+  int n = static_cast<int>(P->nums.size() / (P->name == "Pw" ? 4 : 3));
+  PolygonMeshTopology topo;
+  topo.nloops = {1};
+  topo.nverts = {n};
+  for (int i = 0; i < n; ++i) topo.verts.push_back(i);
+  add_shapes(build_polygon_mesh(topo, p, st_->top().ctm, false, req.loc, req.name), req);
+}
+
+void SceneBuilder::GeneralPolygon(const RibRequest& req) {
+  if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
+  PolygonMeshTopology topo;
+  topo.nverts = int_array(req, 0, "nvertices");
+  topo.nloops = {static_cast<int>(topo.nverts.size())};
+  int total = 0;
+  for (int v : topo.nverts) total += v;
+  for (int i = 0; i < total; ++i) topo.verts.push_back(i);
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  add_shapes(build_polygon_mesh(topo, p, st_->top().ctm, false, req.loc, req.name), req);
+}
+
+void SceneBuilder::PointsPolygons(const RibRequest& req) {
+  if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
+  PolygonMeshTopology topo;
+  topo.nverts = int_array(req, 0, "nvertices");
+  topo.verts = int_array(req, 1, "vertices");
+  topo.nloops.assign(topo.nverts.size(), 1);
+  ParamList p = ParamList::parse(req, 2, st_->decls);
+  add_shapes(build_polygon_mesh(topo, p, st_->top().ctm, false, req.loc, req.name), req);
+}
+
+void SceneBuilder::PointsGeneralPolygons(const RibRequest& req) {
+  if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
+  PolygonMeshTopology topo;
+  topo.nloops = int_array(req, 0, "nloops");
+  topo.nverts = int_array(req, 1, "nvertices");
+  topo.verts = int_array(req, 2, "vertices");
+  ParamList p = ParamList::parse(req, 3, st_->decls);
+  add_shapes(build_polygon_mesh(topo, p, st_->top().ctm, false, req.loc, req.name), req);
+}
+
+void SceneBuilder::Patch(const RibRequest& req) {
+  if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
+  std::string type = take_string(req, 0, "patch type");
+  PatchMeshSpec spec;
+  if (type == "bilinear") spec.nu = spec.nv = 2;
+  else if (type == "bicubic") spec.bicubic = true, spec.nu = spec.nv = 4;
+  else throw SceneError(req.loc, req.name, "type must be \"bilinear\" or \"bicubic\"");
+  spec.ubasis = st_->top().attrs->ubasis;
+  spec.vbasis = st_->top().attrs->vbasis;
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  add_shapes(build_patch_mesh(spec, p, st_->top().ctm, false, req.loc, req.name), req);
+}
+
+void SceneBuilder::PatchMesh(const RibRequest& req) {
+  if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
+  std::string type = take_string(req, 0, "patch type");
+  PatchMeshSpec spec;
+  if (type == "bicubic") spec.bicubic = true;
+  else if (type != "bilinear") throw SceneError(req.loc, req.name, "type must be \"bilinear\" or \"bicubic\"");
+  std::vector<double> n;
+  take_numbers(req, 1, 1, n);
+  spec.nu = static_cast<int>(n[0]);
+  std::string uwrap = take_string(req, 2, "uwrap");
+  take_numbers(req, 3, 1, n);
+  spec.nv = static_cast<int>(n[0]);
+  std::string vwrap = take_string(req, 4, "vwrap");
+  auto wrap = [&](const std::string& w) {
+    if (w == "periodic") return true;
+    if (w == "nonperiodic") return false;
+    throw SceneError(req.loc, req.name, "wrap must be \"periodic\" or \"nonperiodic\"");
+  };
+  spec.uperiodic = wrap(uwrap);
+  spec.vperiodic = wrap(vwrap);
+  spec.ubasis = st_->top().attrs->ubasis;
+  spec.vbasis = st_->top().attrs->vbasis;
+  ParamList p = ParamList::parse(req, 5, st_->decls);
+  add_shapes(build_patch_mesh(spec, p, st_->top().ctm, false, req.loc, req.name), req);
+}
+
+void SceneBuilder::Procedural(const RibRequest& req) {
+  std::string kind = take_string(req, 0, "procedural type");
+  if (kind == "DelayedReadArchive") {
+    if (req.args.size() < 2 || req.args[1].as_strings().empty())
+      throw SceneError(req.loc, req.name, "DelayedReadArchive needs [\"file\"]");
+    RibRequest ra;
+    ra.name = "ReadArchive";
+    ra.loc = req.loc;
+    RibValue v;
+    v.kind = RibValue::Kind::String;
+    v.string = req.args[1].as_strings()[0];
+    ra.args.push_back(v);
+    AttributeBegin(ra);
+    ReadArchive(ra);
+    AttributeEnd(ra);
+    return;
+  }
+  if (kind == "RunProgram" || kind == "DynamicLoad") {
+    diag_.warn_once("procedural/" + kind,
+                    req.loc.str() + ": Procedural \"" + kind +
+                        "\" refused: scenes may not run programs or load code; ignored");
+    return;
+  }
+  diag_.warn_once("procedural/" + kind,
+                  req.loc.str() + ": Procedural \"" + kind + "\" is not supported; ignored");
+}
+
+}  // namespace reyes

@@ -1,0 +1,272 @@
+// SceneBuilder: options, camera, displays and frame structure.
+#include <filesystem>
+
+#include "common/rib/scene_builder.h"
+#include "common/rib/scene_builder_state.h"
+
+namespace reyes {
+
+namespace {
+
+std::optional<FilterKind> filter_by_name(const std::string& n) {
+  if (n == "box") return FilterKind::Box;
+  if (n == "triangle") return FilterKind::Triangle;
+  if (n == "gaussian") return FilterKind::Gaussian;
+  if (n == "catmull-rom" || n == "separable-catmull-rom") return FilterKind::CatmullRom;
+  if (n == "sinc") return FilterKind::Sinc;
+  if (n == "mitchell") return FilterKind::Mitchell;
+  return std::nullopt;
+}
+
+bool valid_display_mode(const std::string& m) {
+  return m == "rgb" || m == "rgba" || m == "z" || m == "a" || m == "rgbz" || m == "rgbaz" ||
+         m == "az";
+}
+
+}  // namespace
+
+void SceneBuilder::Format(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 3, n);
+  if (n[0] < 1 || n[1] < 1 || n[0] > 1e6 || n[1] > 1e6)
+    throw SceneError(req.loc, req.name, "resolution must be at least 1x1");
+  long long pixels = static_cast<long long>(n[0]) * static_cast<long long>(n[1]);
+  if (pixels > st_->options.limits.max_image_pixels)
+    throw SceneError(req.loc, req.name,
+                     std::to_string(pixels) + " pixels exceed limit \"imagepixels\" (" +
+                         std::to_string(st_->options.limits.max_image_pixels) + ")");
+  st_->options.xres = static_cast<int>(n[0]);
+  st_->options.yres = static_cast<int>(n[1]);
+  st_->options.pixel_aspect = n[2] > 0 ? static_cast<float>(n[2]) : 1.0f;
+}
+
+void SceneBuilder::FrameAspectRatio(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 1, n);
+  if (n[0] <= 0) throw SceneError(req.loc, req.name, "aspect ratio must be positive");
+  st_->options.frame_aspect = static_cast<float>(n[0]);
+}
+
+void SceneBuilder::ScreenWindow(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 4, n);
+  if (n[0] == n[1] || n[2] == n[3]) throw SceneError(req.loc, req.name, "empty screen window");
+  st_->options.screen_window = std::array<double, 4>{n[0], n[1], n[2], n[3]};
+}
+
+void SceneBuilder::CropWindow(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 4, n);
+  for (double& v : n) v = std::clamp(v, 0.0, 1.0);
+  if (n[0] >= n[1] || n[2] >= n[3]) throw SceneError(req.loc, req.name, "empty crop window");
+  st_->options.crop = {n[0], n[1], n[2], n[3]};
+}
+
+void SceneBuilder::Projection(const RibRequest& req) {
+  std::string name = take_string(req, 0, "projection name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  if (name == "perspective") {
+    st_->options.projection = ProjectionKind::Perspective;
+    double fov = p.get_float("fov", 90.0f);
+    if (!(fov > 0 && fov < 180)) throw SceneError(req.loc, req.name, "fov must be in (0, 180)");
+    st_->options.fov = fov;
+  } else if (name == "orthographic") {
+    st_->options.projection = ProjectionKind::Orthographic;
+  } else {
+    diag_.warn_once("projection/" + name, req.loc.str() + ": Projection \"" + name +
+                                              "\" is not supported; using orthographic");
+    st_->options.projection = ProjectionKind::Orthographic;
+  }
+  p.report_unused(diag_, req.loc, req.name);
+  // The projection starts camera space: transforms given so far are discarded (RISpec).
+  st_->top().ctm = Mat4(1.0);
+}
+
+void SceneBuilder::Clipping(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 2, n);
+  if (!(n[0] > 0) || !(n[1] > n[0]))
+    throw SceneError(req.loc, req.name, "need 0 < near < far");
+  st_->options.near_clip = n[0];
+  st_->options.far_clip = n[1];
+}
+
+void SceneBuilder::PixelSamples(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 2, n);
+  int lim = st_->options.limits.max_pixel_samples;
+  for (double v : n)
+    if (v > lim)
+      throw SceneError(req.loc, req.name, std::to_string(static_cast<long long>(v)) +
+                                              " samples per axis exceed limit \"pixelsamples\" (" +
+                                              std::to_string(lim) + ")");
+  st_->options.xsamples = std::max(1, static_cast<int>(std::lround(n[0])));
+  st_->options.ysamples = std::max(1, static_cast<int>(std::lround(n[1])));
+}
+
+void SceneBuilder::PixelFilter(const RibRequest& req) {
+  std::string name = take_string(req, 0, "filter name");
+  std::vector<double> n;
+  take_numbers(req, 1, 2, n);
+  auto kind = filter_by_name(name);
+  if (!kind) {
+    diag_.warn_once("filter/" + name,
+                    req.loc.str() + ": PixelFilter \"" + name + "\" is not supported; using gaussian");
+    kind = FilterKind::Gaussian;
+  }
+  if (!(n[0] >= 0 && n[1] >= 0 && n[0] <= 32 && n[1] <= 32))
+    throw SceneError(req.loc, req.name, "filter widths must be in [0, 32]");
+  st_->options.filter = {*kind, static_cast<float>(n[0]), static_cast<float>(n[1])};
+}
+
+void SceneBuilder::Exposure(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 2, n);
+  if (n[1] <= 0) throw SceneError(req.loc, req.name, "gamma must be positive");
+  st_->options.gain = static_cast<float>(n[0]);
+  st_->options.gamma = static_cast<float>(n[1]);
+}
+
+void SceneBuilder::Quantize(const RibRequest& req) {
+  std::string type = take_string(req, 0, "type");
+  std::vector<double> n;
+  take_numbers(req, 1, 4, n);
+  if (n[0] < 0 || n[2] < n[1]) throw SceneError(req.loc, req.name, "need one >= 0 and min <= max");
+  QuantizeSpec q{static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2]),
+                 static_cast<float>(n[3])};
+  if (type == "rgba") st_->options.quantize_rgba = q;
+  else if (type != "z")
+    diag_.warn_once("quantize/" + type, req.loc.str() + ": Quantize \"" + type + "\" ignored");
+}
+
+void SceneBuilder::Display(const RibRequest& req) {
+  DisplaySpec d;
+  d.name = take_string(req, 0, "display name");
+  d.type = take_string(req, 1, "display type");
+  d.mode = take_string(req, 2, "display mode");
+  ParamList p = ParamList::parse(req, 3, st_->decls);
+  for (const Param& prm : p.params())
+    if (!prm.strs.empty()) d.string_params[prm.name] = prm.strs[0];
+  if (const Param* q = p.find("quantize"); q && q->nums.size() == 4)
+    d.quantize = QuantizeSpec{static_cast<float>(q->nums[1]), static_cast<float>(q->nums[2]),
+                              static_cast<float>(q->nums[3]), 0.5f};
+  bool add = !d.name.empty() && d.name[0] == '+';
+  if (add) d.name = d.name.substr(1);
+  if (!add) st_->options.displays.clear();
+  if (d.type == "framebuffer") {
+    diag_.warn_once("display/framebuffer", req.loc.str() +
+                                               ": Display type \"framebuffer\" is not available "
+                                               "(no window system); display skipped");
+    return;
+  }
+  static const char* kTypes[] = {"file", "tiff", "zfile", "openexr", "exr", "png", "jpeg", "targa"};
+  if (std::find(std::begin(kTypes), std::end(kTypes), d.type) == std::end(kTypes)) {
+    diag_.warn_once("display/" + d.type, req.loc.str() + ": Display type \"" + d.type +
+                                             "\" is not supported; display skipped");
+    return;
+  }
+  if (!valid_display_mode(d.mode)) {
+    diag_.warn_once("displaymode/" + d.mode, req.loc.str() + ": Display mode \"" + d.mode +
+                                                 "\" is not supported (rgb, rgba, z, a, rgbz, "
+                                                 "rgbaz); display skipped");
+    return;
+  }
+  // Output names are relative to the scene's folder and must stay inside it... unless the
+  // caller overrides them (-o); here we only record the name.
+  st_->options.displays.push_back(std::move(d));
+}
+
+void SceneBuilder::Hider(const RibRequest& req) {
+  std::string name = take_string(req, 0, "hider name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  if (name != "hidden" && name != "stochastic")
+    diag_.warn_once("hider/" + name,
+                    req.loc.str() + ": Hider \"" + name + "\" is not supported; using \"hidden\"");
+  st_->options.jitter = p.get_float("jitter", 1.0f) != 0.0f;
+  p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+}
+
+void SceneBuilder::Option(const RibRequest& req) {
+  std::string name = take_string(req, 0, "option name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  if (name == "limits") {
+    Limits& L = st_->options.limits;
+    if (const Param* b = p.find("bucketsize")) {
+      if (b->nums.size() < 2 || b->nums[0] < 1 || b->nums[1] < 1 || b->nums[0] > 4096 || b->nums[1] > 4096)
+        throw SceneError(req.loc, req.name, "\"bucketsize\" needs two sizes in [1, 4096]");
+      L.bucket_w = static_cast<int>(b->nums[0]);
+      L.bucket_h = static_cast<int>(b->nums[1]);
+    }
+    auto int_limit = [&](const char* key, int& dst, int lo, int hi) {
+      if (const Param* q = p.find(key)) {
+        if (q->nums.empty() || q->nums[0] < lo || q->nums[0] > hi)
+          throw SceneError(req.loc, req.name, std::string("\"") + key + "\" must be in [" +
+                                                  std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        dst = static_cast<int>(q->nums[0]);
+      }
+    };
+    int_limit("gridsize", L.gridsize, 1, 1 << 20);
+    int_limit("eyesplits", L.eyesplits, 0, 64);
+    int_limit("splitdepth", L.max_split_depth, 1, 128);
+    int_limit("pixelsamples", L.max_pixel_samples, 1, 1024);
+    int_limit("fragments", L.max_fragments_per_sample, 1, 1 << 20);
+    int_limit("archivedepth", L.max_archive_depth, 1, 1024);
+    if (const Param* q = p.find("othreshold"); q && !q->nums.empty())
+      L.othreshold = static_cast<float>(std::clamp(q->nums[0], 0.0, 1.0));
+    if (const Param* q = p.find("imagepixels"); q && !q->nums.empty())
+      L.max_image_pixels = static_cast<long long>(q->nums[0]);
+    if (const Param* q = p.find("bucketmemory"); q && !q->nums.empty())
+      L.max_bucket_bytes = static_cast<long long>(q->nums[0]);
+    if (const Param* q = p.find("ribbytes"); q && !q->nums.empty())
+      L.max_rib_bytes = static_cast<long long>(q->nums[0]);
+  } else {
+    for (const Param& prm : p.params()) p.mark_used(prm.name);
+    diag_.warn_once("option/" + name, req.loc.str() + ": Option \"" + name + "\" is not supported; ignored");
+  }
+  p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+}
+
+void SceneBuilder::FrameBegin(const RibRequest& req) {
+  if (st_->in_world) throw SceneError(req.loc, req.name, "inside WorldBegin/WorldEnd");
+  std::vector<double> n;
+  if (!req.args.empty() && req.args[0].is_numeric()) {
+    take_numbers(req, 0, 1, n);
+    st_->frame_number = static_cast<int>(n[0]);
+  }
+  st_->saved_options.push_back(st_->options);
+  st_->saved_decls.push_back(st_->decls);
+  st_->blocks.push_back(State::Block::Frame);
+  st_->stack.push_back(st_->top());
+}
+
+void SceneBuilder::FrameEnd(const RibRequest& req) {
+  if (st_->blocks.empty() || st_->blocks.back() != State::Block::Frame)
+    throw SceneError(req.loc, req.name, "without a matching FrameBegin");
+  st_->blocks.pop_back();
+  st_->options = st_->saved_options.back();
+  st_->saved_options.pop_back();
+  st_->decls = st_->saved_decls.back();
+  st_->saved_decls.pop_back();
+  st_->stack.pop_back();
+}
+
+void SceneBuilder::WorldBegin(const RibRequest& req) {
+  if (st_->in_world) throw SceneError(req.loc, req.name, "nested WorldBegin");
+  st_->in_world = true;
+  st_->camera_from_world = st_->top().ctm;
+  st_->coordsys["world"] = st_->camera_from_world;
+  st_->coordsys["camera"] = Mat4(1.0);
+  st_->blocks.push_back(State::Block::World);
+  st_->stack.push_back(st_->top());
+}
+
+void SceneBuilder::WorldEnd(const RibRequest& req) {
+  if (!st_->in_world || st_->blocks.empty() || st_->blocks.back() != State::Block::World)
+    throw SceneError(req.loc, req.name, "without a matching WorldBegin (or an unclosed block inside)");
+  st_->blocks.pop_back();
+  st_->stack.pop_back();
+  st_->in_world = false;
+  emit_frame(req.loc);
+}
+
+}  // namespace reyes

@@ -1,0 +1,303 @@
+#include "common/rib/scene_builder.h"
+
+#include <spdlog/spdlog.h>
+
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "common/rib/parser.h"
+#include "common/rib/scene_builder_state.h"
+#include "common/rib/tokenizer.h"
+#include "common/shading/surface_shader.h"
+
+namespace reyes {
+
+size_t take_numbers(const RibRequest& req, size_t first, size_t count, std::vector<double>& out) {
+  out.clear();
+  size_t i = first;
+  while (out.size() < count && i < req.args.size() && req.args[i].is_numeric()) {
+    for (double v : req.args[i].as_numbers()) out.push_back(v);
+    ++i;
+  }
+  if (out.size() < count)
+    throw SceneError(req.loc, req.name, "expected " + std::to_string(count) + " numbers, got " +
+                                            std::to_string(out.size()));
+  for (size_t k = 0; k < count; ++k)
+    if (!std::isfinite(out[k]))
+      throw SceneError(req.loc, req.name, "argument " + std::to_string(k + 1) + " is not finite");
+  out.resize(count);
+  return i;
+}
+
+std::string take_string(const RibRequest& req, size_t index, const char* what) {
+  if (index >= req.args.size() || !req.args[index].is_string())
+    throw SceneError(req.loc, req.name, std::string("expected ") + what + " (a string)");
+  return req.args[index].string;
+}
+
+std::string take_handle(const RibRequest& req, size_t index) {
+  if (index >= req.args.size()) throw SceneError(req.loc, req.name, "missing handle");
+  const RibValue& v = req.args[index];
+  if (v.is_string()) return v.string;
+  auto nums = v.as_numbers();
+  if (nums.size() != 1) throw SceneError(req.loc, req.name, "handle must be one number or a string");
+  return std::to_string(static_cast<long long>(nums[0]));
+}
+
+SceneBuilder::SceneBuilder(std::filesystem::path root_dir, Diagnostics& diag)
+    : st_(std::make_unique<State>()), root_dir_(std::move(root_dir)), diag_(diag) {
+  State::GraphicsState gs;
+  gs.attrs = std::make_shared<Attributes>();
+  gs.attrs->surface = make_standard_surface("defaultsurface", ParamList());
+  gs.attrs->ubasis = gs.attrs->vbasis = *standard_basis("bezier");
+  st_->stack.push_back(gs);
+  std::error_code ec;
+  auto canon = std::filesystem::weakly_canonical(root_dir_, ec);
+  if (!ec) root_dir_ = canon;
+}
+
+SceneBuilder::~SceneBuilder() = default;
+
+const std::map<std::string, SceneBuilder::Handler>& SceneBuilder::handlers() {
+  static const std::map<std::string, Handler> table = {
+      {"Format", &SceneBuilder::Format},
+      {"FrameAspectRatio", &SceneBuilder::FrameAspectRatio},
+      {"ScreenWindow", &SceneBuilder::ScreenWindow},
+      {"CropWindow", &SceneBuilder::CropWindow},
+      {"Projection", &SceneBuilder::Projection},
+      {"Clipping", &SceneBuilder::Clipping},
+      {"PixelSamples", &SceneBuilder::PixelSamples},
+      {"PixelFilter", &SceneBuilder::PixelFilter},
+      {"Exposure", &SceneBuilder::Exposure},
+      {"Quantize", &SceneBuilder::Quantize},
+      {"Display", &SceneBuilder::Display},
+      {"Hider", &SceneBuilder::Hider},
+      {"Option", &SceneBuilder::Option},
+      {"FrameBegin", &SceneBuilder::FrameBegin},
+      {"FrameEnd", &SceneBuilder::FrameEnd},
+      {"WorldBegin", &SceneBuilder::WorldBegin},
+      {"WorldEnd", &SceneBuilder::WorldEnd},
+      {"ErrorHandler", &SceneBuilder::ErrorHandler},
+      {"Declare", &SceneBuilder::Declare},
+      {"version", &SceneBuilder::Ignored},
+      {"Shutter", &SceneBuilder::Ignored},
+      {"ArchiveRecord", &SceneBuilder::Ignored},
+      {"Identity", &SceneBuilder::Identity},
+      {"Transform", &SceneBuilder::Transform},
+      {"ConcatTransform", &SceneBuilder::ConcatTransform},
+      {"Translate", &SceneBuilder::Translate},
+      {"Rotate", &SceneBuilder::Rotate},
+      {"Scale", &SceneBuilder::Scale},
+      {"Skew", &SceneBuilder::Skew},
+      {"Perspective", &SceneBuilder::Perspective},
+      {"CoordinateSystem", &SceneBuilder::CoordinateSystem},
+      {"CoordSysTransform", &SceneBuilder::CoordSysTransform},
+      {"TransformBegin", &SceneBuilder::TransformBegin},
+      {"TransformEnd", &SceneBuilder::TransformEnd},
+      {"AttributeBegin", &SceneBuilder::AttributeBegin},
+      {"AttributeEnd", &SceneBuilder::AttributeEnd},
+      {"Color", &SceneBuilder::Color},
+      {"Opacity", &SceneBuilder::Opacity},
+      {"ShadingRate", &SceneBuilder::ShadingRate},
+      {"ShadingInterpolation", &SceneBuilder::ShadingInterpolation},
+      {"Sides", &SceneBuilder::Sides},
+      {"Orientation", &SceneBuilder::Orientation},
+      {"ReverseOrientation", &SceneBuilder::ReverseOrientation},
+      {"Matte", &SceneBuilder::Matte},
+      {"Attribute", &SceneBuilder::Attribute},
+      {"LightSource", &SceneBuilder::LightSource},
+      {"Illuminate", &SceneBuilder::Illuminate},
+      {"Surface", &SceneBuilder::Surface},
+      {"Displacement", &SceneBuilder::Displacement},
+      {"Basis", &SceneBuilder::Basis},
+      {"MotionBegin", &SceneBuilder::MotionBegin},
+      {"MotionEnd", &SceneBuilder::MotionEnd},
+      {"Sphere", &SceneBuilder::Quadric},
+      {"Cone", &SceneBuilder::Quadric},
+      {"Cylinder", &SceneBuilder::Quadric},
+      {"Hyperboloid", &SceneBuilder::Quadric},
+      {"Paraboloid", &SceneBuilder::Quadric},
+      {"Disk", &SceneBuilder::Quadric},
+      {"Torus", &SceneBuilder::Quadric},
+      {"Polygon", &SceneBuilder::Polygon},
+      {"GeneralPolygon", &SceneBuilder::GeneralPolygon},
+      {"PointsPolygons", &SceneBuilder::PointsPolygons},
+      {"PointsGeneralPolygons", &SceneBuilder::PointsGeneralPolygons},
+      {"Patch", &SceneBuilder::Patch},
+      {"PatchMesh", &SceneBuilder::PatchMesh},
+      {"Procedural", &SceneBuilder::Procedural},
+      {"ObjectBegin", &SceneBuilder::ObjectBegin},
+      {"ObjectEnd", &SceneBuilder::ObjectEnd},
+      {"ObjectInstance", &SceneBuilder::ObjectInstance},
+      {"ArchiveBegin", &SceneBuilder::ArchiveBegin},
+      {"ArchiveEnd", &SceneBuilder::ArchiveEnd},
+      {"ReadArchive", &SceneBuilder::ReadArchive},
+      // Known RenderMan requests that later work will implement: a warning, once each.
+      {"DepthOfField", &SceneBuilder::Unsupported},
+      {"GeometricApproximation", &SceneBuilder::Unsupported},
+      {"PixelVariance", &SceneBuilder::Unsupported},
+      {"Imager", &SceneBuilder::Unsupported},
+      {"ColorSamples", &SceneBuilder::Unsupported},
+      {"RelativeDetail", &SceneBuilder::Unsupported},
+      {"ClippingPlane", &SceneBuilder::Unsupported},
+      {"Camera", &SceneBuilder::Unsupported},
+      {"Atmosphere", &SceneBuilder::Unsupported},
+      {"Interior", &SceneBuilder::Unsupported},
+      {"Exterior", &SceneBuilder::Unsupported},
+      {"AreaLightSource", &SceneBuilder::Unsupported},
+      {"TextureCoordinates", &SceneBuilder::Unsupported},
+      {"DetailRange", &SceneBuilder::Unsupported},
+      {"Detail", &SceneBuilder::Unsupported},
+      {"SolidBegin", &SceneBuilder::Unsupported},
+      {"SolidEnd", &SceneBuilder::Unsupported},
+      {"TrimCurve", &SceneBuilder::Unsupported},
+      {"NuPatch", &SceneBuilder::Unsupported},
+      {"SubdivisionMesh", &SceneBuilder::Unsupported},
+      {"HierarchicalSubdivisionMesh", &SceneBuilder::Unsupported},
+      {"Curves", &SceneBuilder::Unsupported},
+      {"Points", &SceneBuilder::Unsupported},
+      {"Blobby", &SceneBuilder::Unsupported},
+      {"Geometry", &SceneBuilder::Unsupported},
+      {"MakeTexture", &SceneBuilder::Unsupported},
+      {"MakeShadow", &SceneBuilder::Unsupported},
+      {"MakeLatLongEnvironment", &SceneBuilder::Unsupported},
+      {"MakeCubeFaceEnvironment", &SceneBuilder::Unsupported},
+      {"MakeBump", &SceneBuilder::Unsupported},
+      {"ScopedCoordinateSystem", &SceneBuilder::CoordinateSystem},
+      {"Resource", &SceneBuilder::Unsupported},
+      {"ResourceBegin", &SceneBuilder::Unsupported},
+      {"ResourceEnd", &SceneBuilder::Unsupported},
+      {"IfBegin", &SceneBuilder::Unsupported},
+      {"IfEnd", &SceneBuilder::Unsupported},
+      {"Else", &SceneBuilder::Unsupported},
+      {"ElseIf", &SceneBuilder::Unsupported},
+  };
+  return table;
+}
+
+void SceneBuilder::record_error(const std::string& message) {
+  switch (st_->policy) {
+    case ErrorPolicy::Abort:
+      if (st_->errors.size() < 20) st_->errors.push_back(message);
+      spdlog::error("{}", message);
+      break;
+    case ErrorPolicy::Print:
+      diag_.warn(message);
+      break;
+    case ErrorPolicy::Ignore:
+      break;
+  }
+}
+
+void SceneBuilder::syntax_error(const SourceLoc& loc, const std::string& message) {
+  record_error(loc.str() + ": syntax error: " + message);
+}
+
+void SceneBuilder::request(const RibRequest& req) {
+  if (st_->recording) {
+    bool opens = req.name == "ObjectBegin" || req.name == "ArchiveBegin";
+    bool closes = req.name == "ObjectEnd" || req.name == "ArchiveEnd";
+    if (closes && st_->recording_depth == 0) {
+      st_->recording = nullptr;
+      return;
+    }
+    if (opens) ++st_->recording_depth;
+    if (closes) --st_->recording_depth;
+    st_->recording->push_back(req);
+    return;
+  }
+  if (st_->in_motion && req.name != "MotionEnd") {
+    // Only the first time sample of a motion block is used until motion blur exists.
+    if (st_->motion_requests++ > 0) return;
+  }
+  try {
+    dispatch(req);
+  } catch (const SceneError& e) {
+    record_error(e.what());
+  } catch (const LimitError& e) {
+    record_error(req.loc.str() + ": " + req.name + ": " + e.what());
+  }
+}
+
+void SceneBuilder::dispatch(const RibRequest& req) {
+  const auto& table = handlers();
+  auto it = table.find(req.name);
+  if (it == table.end()) {
+    diag_.warn_once("request/" + req.name,
+                    req.loc.str() + ": unknown request \"" + req.name + "\" ignored");
+    return;
+  }
+  (this->*(it->second))(req);
+}
+
+void SceneBuilder::parse_file(const std::filesystem::path& path) {
+  std::string text;
+  try {
+    text = read_rib_file(path.string(), static_cast<size_t>(st_->options.limits.max_rib_bytes));
+  } catch (const std::exception& e) {
+    SourceLoc loc{path.string(), 0};
+    if (!st_->file_stack.empty()) throw SceneError(loc, "ReadArchive", e.what());
+    record_error(e.what());
+    return;
+  }
+  st_->file_stack.push_back(path);
+  parse_rib(text, path.string(), *this);
+  st_->file_stack.pop_back();
+}
+
+void SceneBuilder::parse_text(const std::string& text, const std::string& name) {
+  st_->file_stack.push_back(root_dir_ / name);
+  parse_rib(text, name, *this);
+  st_->file_stack.pop_back();
+}
+
+BuildResult SceneBuilder::finish() {
+  if (st_->in_world) {
+    SourceLoc loc{st_->file_stack.empty() ? std::string("<input>") : st_->file_stack.back().string(), 0};
+    diag_.warn("missing WorldEnd at end of input; rendering the open frame");
+    emit_frame(loc);
+  }
+  BuildResult out = std::move(st_->result);
+  out.errors = st_->errors;
+  if (!out.errors.empty()) out.frames.clear();
+  return out;
+}
+
+void SceneBuilder::Ignored(const RibRequest&) {}
+
+void SceneBuilder::Unsupported(const RibRequest& req) {
+  diag_.warn_once("unsupported/" + req.name,
+                  req.loc.str() + ": " + req.name + " is not supported yet; ignored");
+}
+
+void SceneBuilder::ErrorHandler(const RibRequest& req) {
+  std::string h = take_string(req, 0, "handler name");
+  if (h == "ignore") st_->policy = ErrorPolicy::Ignore;
+  else if (h == "print") st_->policy = ErrorPolicy::Print;
+  else if (h == "abort") st_->policy = ErrorPolicy::Abort;
+  else throw SceneError(req.loc, req.name, "unknown handler \"" + h + "\" (abort, print, ignore)");
+}
+
+void SceneBuilder::Declare(const RibRequest& req) {
+  std::string name = take_string(req, 0, "name");
+  std::string decl = take_string(req, 1, "declaration");
+  auto d = parse_decl(decl);
+  if (!d) throw SceneError(req.loc, req.name, "cannot parse declaration \"" + decl + "\"");
+  st_->decls.declare(name, *d);
+}
+
+void SceneBuilder::emit_frame(const SourceLoc& loc) {
+  auto scene = std::make_shared<Scene>();
+  scene->options = st_->options;
+  scene->options.frame_number = st_->frame_number;
+  scene->camera = Camera(scene->options);
+  scene->lights = st_->lights;
+  scene->primitives = std::move(st_->primitives);
+  scene->source = loc.file;
+  st_->primitives.clear();
+  st_->lights.clear();
+  st_->light_handles.clear();
+  st_->result.frames.push_back(std::move(scene));
+}
+
+}  // namespace reyes

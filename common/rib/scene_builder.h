@@ -1,0 +1,128 @@
+#pragma once
+// The RIB target that builds Scenes: it keeps the graphics state (options, attribute and
+// transform stacks, lights, objects, archives) and emits one immutable Scene per frame.
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/core/diagnostics.h"
+#include "common/rib/params.h"
+#include "common/rib/rib_request.h"
+#include "common/scene/scene.h"
+
+namespace reyes {
+
+enum class ErrorPolicy { Abort, Print, Ignore };
+
+struct BuildResult {
+  std::vector<std::shared_ptr<const Scene>> frames;
+  std::vector<std::string> errors;  // "file:line: Request: message"
+  bool ok() const { return errors.empty(); }
+};
+
+class SceneBuilder : public RibTarget {
+ public:
+  // Paths in the scene (ReadArchive) must resolve inside `root_dir`.
+  SceneBuilder(std::filesystem::path root_dir, Diagnostics& diag);
+  ~SceneBuilder() override;
+
+  void request(const RibRequest& req) override;
+  void syntax_error(const SourceLoc& loc, const std::string& message) override;
+
+  // Reads and parses one RIB file (also used for ReadArchive).
+  void parse_file(const std::filesystem::path& path);
+  // Parses RIB text as if read from a file named `name` in the root folder.
+  void parse_text(const std::string& text, const std::string& name);
+  // Ends the input: emits a frame left open and returns everything built.
+  BuildResult finish();
+
+ private:
+  struct State;
+  using Handler = void (SceneBuilder::*)(const RibRequest&);
+  static const std::map<std::string, Handler>& handlers();
+  void dispatch(const RibRequest& req);
+  void record_error(const std::string& message);
+
+  // Options, camera and frames.
+  void Format(const RibRequest&);
+  void FrameAspectRatio(const RibRequest&);
+  void ScreenWindow(const RibRequest&);
+  void CropWindow(const RibRequest&);
+  void Projection(const RibRequest&);
+  void Clipping(const RibRequest&);
+  void PixelSamples(const RibRequest&);
+  void PixelFilter(const RibRequest&);
+  void Exposure(const RibRequest&);
+  void Quantize(const RibRequest&);
+  void Display(const RibRequest&);
+  void Hider(const RibRequest&);
+  void Option(const RibRequest&);
+  void FrameBegin(const RibRequest&);
+  void FrameEnd(const RibRequest&);
+  void WorldBegin(const RibRequest&);
+  void WorldEnd(const RibRequest&);
+  void ErrorHandler(const RibRequest&);
+  void Declare(const RibRequest&);
+  void Ignored(const RibRequest&);
+  void Unsupported(const RibRequest&);
+  // Transforms.
+  void Identity(const RibRequest&);
+  void Transform(const RibRequest&);
+  void ConcatTransform(const RibRequest&);
+  void Translate(const RibRequest&);
+  void Rotate(const RibRequest&);
+  void Scale(const RibRequest&);
+  void Skew(const RibRequest&);
+  void Perspective(const RibRequest&);
+  void CoordinateSystem(const RibRequest&);
+  void CoordSysTransform(const RibRequest&);
+  void TransformBegin(const RibRequest&);
+  void TransformEnd(const RibRequest&);
+  // Attributes.
+  void AttributeBegin(const RibRequest&);
+  void AttributeEnd(const RibRequest&);
+  void Color(const RibRequest&);
+  void Opacity(const RibRequest&);
+  void ShadingRate(const RibRequest&);
+  void ShadingInterpolation(const RibRequest&);
+  void Sides(const RibRequest&);
+  void Orientation(const RibRequest&);
+  void ReverseOrientation(const RibRequest&);
+  void Matte(const RibRequest&);
+  void Attribute(const RibRequest&);
+  void LightSource(const RibRequest&);
+  void Illuminate(const RibRequest&);
+  void Surface(const RibRequest&);
+  void Displacement(const RibRequest&);
+  void Basis(const RibRequest&);
+  void MotionBegin(const RibRequest&);
+  void MotionEnd(const RibRequest&);
+  // Geometry (builder_geometry.cpp).
+  void Quadric(const RibRequest&);
+  void Polygon(const RibRequest&);
+  void GeneralPolygon(const RibRequest&);
+  void PointsPolygons(const RibRequest&);
+  void PointsGeneralPolygons(const RibRequest&);
+  void Patch(const RibRequest&);
+  void PatchMesh(const RibRequest&);
+  void Procedural(const RibRequest&);
+  // Objects and archives.
+  void ObjectBegin(const RibRequest&);
+  void ObjectEnd(const RibRequest&);
+  void ObjectInstance(const RibRequest&);
+  void ArchiveBegin(const RibRequest&);
+  void ArchiveEnd(const RibRequest&);
+  void ReadArchive(const RibRequest&);
+
+  void add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes, const RibRequest& req);
+  void emit_frame(const SourceLoc& loc);
+
+  std::unique_ptr<State> st_;
+  std::filesystem::path root_dir_;
+  Diagnostics& diag_;
+};
+
+}  // namespace reyes

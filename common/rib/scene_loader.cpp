@@ -1,0 +1,22 @@
+#include "common/rib/scene_loader.h"
+
+#include "common/rib/parser.h"
+
+namespace reyes {
+
+BuildResult load_rib_file(const std::filesystem::path& path, Diagnostics& diag) {
+  std::filesystem::path root = path.parent_path();
+  if (root.empty()) root = ".";
+  SceneBuilder builder(root, diag);
+  builder.parse_file(path);
+  return builder.finish();
+}
+
+BuildResult load_rib_text(const std::string& text, const std::string& name,
+                          const std::filesystem::path& root_dir, Diagnostics& diag) {
+  SceneBuilder builder(root_dir, diag);
+  builder.parse_text(text, name);
+  return builder.finish();
+}
+
+}  // namespace reyes

@@ -1,0 +1,41 @@
+#pragma once
+// The attribute state a primitive is created with. Shared (immutable) between all the
+// primitives made under the same state.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/core/diagnostics.h"
+#include "common/core/math.h"
+#include "common/geometry/patch_mesh.h"
+
+namespace reyes {
+
+class SurfaceShader;
+class ParamList;
+
+struct ShaderBinding {
+  std::string name;
+  std::shared_ptr<const ParamList> params;
+  SourceLoc loc;
+};
+
+struct Attributes {
+  Color color{1.0f};
+  Color opacity{1.0f};
+  float shading_rate = 1.0f;
+  int sides = 2;
+  bool orientation_inside = false;  // Orientation "inside" (or ReverseOrientation)
+  bool matte = false;
+  bool smooth_shading = true;  // ShadingInterpolation "smooth" (default here) or "constant"
+  std::shared_ptr<const SurfaceShader> surface;
+  ShaderBinding displacement;  // recorded; run by the shading-language work
+  double displacement_bound = 0.0;  // camera-space units
+  std::vector<int> lights;          // indices into Scene::lights that are on
+  Basis ubasis, vbasis;
+  std::string identifier;  // Attribute "identifier" "name"
+
+  bool maybe_transparent() const { return opacity != Color(1.0f); }
+};
+
+}  // namespace reyes

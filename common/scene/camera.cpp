@@ -1,0 +1,47 @@
+#include "common/scene/camera.h"
+
+#include <algorithm>
+
+namespace reyes {
+
+Camera::Camera(const Options& opt) {
+  perspective_ = opt.projection == ProjectionKind::Perspective;
+  double aspect = opt.frame_aspect ? *opt.frame_aspect
+                                   : double(opt.xres) * opt.pixel_aspect / double(opt.yres);
+  double l, r, b, t;
+  if (opt.screen_window) {
+    l = (*opt.screen_window)[0];
+    r = (*opt.screen_window)[1];
+    b = (*opt.screen_window)[2];
+    t = (*opt.screen_window)[3];
+  } else if (aspect >= 1.0) {
+    l = -aspect, r = aspect, b = -1, t = 1;
+  } else {
+    l = -1, r = 1, b = -1 / aspect, t = 1 / aspect;
+  }
+  double scale = 1.0;
+  if (perspective_) scale = 1.0 / std::tan(radians(opt.fov) * 0.5);
+  // screen = scale * (x/z, y/z); raster = (screen - l) / (r - l) * xres, flipped in y.
+  ax_ = scale * opt.xres / (r - l);
+  bx_ = -l * opt.xres / (r - l);
+  ay_ = -scale * opt.yres / (t - b);
+  by_ = t * opt.yres / (t - b);
+  near_ = opt.near_clip;
+  far_ = opt.far_clip;
+  // RISpec: pixels from ceil(xres*xmin) to ceil(xres*xmax)-1.
+  image_rect_.x0 = static_cast<int>(std::ceil(opt.xres * opt.crop[0]));
+  image_rect_.x1 = static_cast<int>(std::ceil(opt.xres * opt.crop[1]));
+  image_rect_.y0 = static_cast<int>(std::ceil(opt.yres * opt.crop[2]));
+  image_rect_.y1 = static_cast<int>(std::ceil(opt.yres * opt.crop[3]));
+}
+
+Box3 Camera::raster_bound(const Box3& cb) const {
+  Box3 out;
+  for (int i = 0; i < 8; ++i) {
+    DVec3 p((i & 1) ? cb.hi.x : cb.lo.x, (i & 2) ? cb.hi.y : cb.lo.y, (i & 4) ? cb.hi.z : cb.lo.z);
+    out.extend(raster_from_camera(p));
+  }
+  return out;
+}
+
+}  // namespace reyes

@@ -1,0 +1,39 @@
+#pragma once
+// The camera: raster_from_camera for perspective or orthographic projections, built from
+// Format, FrameAspectRatio, ScreenWindow, CropWindow and Projection.
+#include "common/core/box.h"
+#include "common/core/math.h"
+#include "common/scene/options.h"
+
+namespace reyes {
+
+class Camera {
+ public:
+  Camera() = default;
+  explicit Camera(const Options& opt);
+
+  bool perspective() const { return perspective_; }
+  // Raster x, y and camera-space depth z. Only valid for z > 0 under perspective.
+  DVec3 raster_from_camera(const DVec3& p) const {
+    if (perspective_) {
+      double iz = 1.0 / p.z;
+      return DVec3(ax_ * p.x * iz + bx_, ay_ * p.y * iz + by_, p.z);
+    }
+    return DVec3(ax_ * p.x + bx_, ay_ * p.y + by_, p.z);
+  }
+  // The pixels of the output image (the crop window), in full-frame raster coordinates.
+  const PixelRect& image_rect() const { return image_rect_; }
+  double near_clip() const { return near_; }
+  double far_clip() const { return far_; }
+  // Raster-space box of a camera-space box; only valid when the box is in front of the
+  // eye plane under perspective (lo.z > 0).
+  Box3 raster_bound(const Box3& camera_box) const;
+
+ private:
+  bool perspective_ = false;
+  double ax_ = 1, bx_ = 0, ay_ = 1, by_ = 0;
+  double near_ = 1e-10, far_ = 1e30;
+  PixelRect image_rect_;
+};
+
+}  // namespace reyes

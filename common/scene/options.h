@@ -1,0 +1,70 @@
+#pragma once
+// Frame-wide options: image, camera projection, sampling, filter, displays and limits.
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/core/math.h"
+
+namespace reyes {
+
+enum class FilterKind { Box, Triangle, Gaussian, CatmullRom, Sinc, Mitchell };
+
+struct FilterSpec {
+  FilterKind kind = FilterKind::Gaussian;
+  float xwidth = 2.0f, ywidth = 2.0f;
+};
+
+struct QuantizeSpec {
+  float one = 255.0f, min = 0.0f, max = 255.0f, dither = 0.5f;
+  bool is_float() const { return one == 0.0f; }
+};
+
+struct DisplaySpec {
+  std::string name;  // output file
+  std::string type;  // "file", "tiff", "openexr", "png", "zfile", "framebuffer", ...
+  std::string mode;  // "rgb", "rgba", "z", "a"
+  std::map<std::string, std::string> string_params;  // e.g. "compression"
+  std::optional<QuantizeSpec> quantize;
+};
+
+// Every limit a scene can hit. Defaults are documented in docs/LIMITS.md and each is
+// overridable by Option "limits" "<name>".
+struct Limits {
+  int bucket_w = 16, bucket_h = 16;  // "bucketsize"
+  int gridsize = 256;                // "gridsize": micropolygons per grid
+  int eyesplits = 10;                // "eyesplits": splits of a piece that straddles the eye plane
+  int max_split_depth = 48;          // "splitdepth"
+  long long max_image_pixels = 16384LL * 16384LL;  // "imagepixels"
+  int max_pixel_samples = 64;        // "pixelsamples": per axis
+  float othreshold = 0.996f;         // "othreshold": stop compositing once this opaque
+  int max_fragments_per_sample = 1024;  // "fragments": deeper layers are dropped (with a warning)
+  int max_archive_depth = 64;        // "archivedepth"
+  long long max_bucket_bytes = 512LL << 20;  // "bucketmemory"
+  long long max_rib_bytes = 1LL << 30;       // "ribbytes"
+};
+
+enum class ProjectionKind { Perspective, Orthographic };
+
+struct Options {
+  int xres = 640, yres = 480;
+  float pixel_aspect = 1.0f;
+  std::optional<float> frame_aspect;
+  std::optional<std::array<double, 4>> screen_window;  // left right bottom top
+  std::array<double, 4> crop{0.0, 1.0, 0.0, 1.0};      // xmin xmax ymin ymax
+  ProjectionKind projection = ProjectionKind::Orthographic;
+  double fov = 90.0;
+  double near_clip = 1e-10, far_clip = 1e30;
+  int xsamples = 2, ysamples = 2;
+  bool jitter = true;
+  FilterSpec filter;
+  float gain = 1.0f, gamma = 1.0f;
+  QuantizeSpec quantize_rgba;
+  std::vector<DisplaySpec> displays;
+  Limits limits;
+  int frame_number = 0;
+};
+
+}  // namespace reyes

@@ -1,0 +1,30 @@
+#pragma once
+// One frame's immutable scene: options, camera, lights and primitives. Built by the scene
+// builder from RIB; read (never written) by the pipeline, from any number of threads.
+#include <memory>
+#include <vector>
+
+#include "common/geometry/shape.h"
+#include "common/scene/attributes.h"
+#include "common/scene/camera.h"
+#include "common/scene/options.h"
+#include "common/shading/light.h"
+
+namespace reyes {
+
+struct ScenePrimitive {
+  std::shared_ptr<const Shape> shape;
+  std::shared_ptr<const Attributes> attrs;
+  // Whether any sample of this primitive can be less than fully opaque (A-buffer needed).
+  bool maybe_transparent = false;
+};
+
+struct Scene {
+  Options options;
+  Camera camera;
+  std::vector<LightShader> lights;
+  std::vector<ScenePrimitive> primitives;
+  std::string source;  // the RIB file the frame came from
+};
+
+}  // namespace reyes

@@ -1,0 +1,28 @@
+#pragma once
+// The standard light sources (RISpec Appendix A), evaluated over a whole grid at once.
+#include <string>
+#include <vector>
+
+#include "common/core/math.h"
+
+namespace reyes {
+
+enum class LightKind { Ambient, Distant, Point, Spot };
+
+// A light instance with its parameters resolved into camera space at LightSource time.
+struct LightShader {
+  LightKind kind = LightKind::Ambient;
+  std::string name;
+  Color color{1.0f};  // intensity * lightcolor
+  Vec3 from{0.0f};    // camera space position
+  Vec3 axis{0.0f, 0.0f, 1.0f};  // normalized from -> to, camera space
+  float cos_outside = 0.0f, cos_inside = 0.0f;  // spotlight cone
+  float beam_distribution = 2.0f;
+};
+
+// Computes for every point: L (from surface to light, unnormalized, as in RSL) and Cl.
+// Ambient lights have no direction; callers treat them apart.
+void illuminate(const LightShader& light, const std::vector<Vec3>& P, std::vector<Vec3>& L,
+                std::vector<Color>& Cl);
+
+}  // namespace reyes
