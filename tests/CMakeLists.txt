@@ -1,1 +1,26 @@
+add_library(reyes_test_util STATIC test_util.cpp)
+target_link_libraries(reyes_test_util PUBLIC reyes_core GTest::gtest)
+target_compile_definitions(reyes_test_util PUBLIC
+  REYES_TEST_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+  REYES_SHARED_SCENES_DIR="${PROJECT_SOURCE_DIR}/../shared/scenes")
 
+set(REYES_UNIT_TESTS
+  rib_parser_test
+  params_test
+  scene_builder_test
+  shapes_test
+  triangulate_test
+  image_analytic_test
+  determinism_test
+  shared_scenes_test
+)
+include(GoogleTest)
+foreach(t ${REYES_UNIT_TESTS})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE reyes_test_util GTest::gtest_main)
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()
+
+add_test(NAME cli_end_to_end
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:reyes> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)

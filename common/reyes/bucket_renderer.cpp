@@ -89,8 +89,14 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
       st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
       shade_grid(scene, *prim.attrs, grid);
       project_grid(cam, grid);
-      samples.insert(grid, prim.attrs->matte, prim.attrs->smooth_shading, prim.attrs->sides == 1,
-                     cam.near_clip(), cam.far_clip());
+      SampleBuffer::InsertOptions io;
+      io.matte = prim.attrs->matte;
+      io.smooth = prim.attrs->smooth_shading;
+      io.backface_cull = prim.attrs->sides == 1;
+      io.perspective = cam.perspective();
+      io.near_clip = cam.near_clip();
+      io.far_clip = cam.far_clip();
+      samples.insert(grid, io);
     }
   }
   samples.resolve();

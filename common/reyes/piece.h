@@ -13,10 +13,12 @@ struct Piece {
   int eye_splits = 0;  // splits made because the piece straddled the eye plane
 };
 
-// The camera-space bound of a piece, grown by the displacement bound.
+// The camera-space bound of a piece, grown by the displacement bound when
+// the primitive really displaces.
 inline Box3 piece_bound(const Piece& p) {
   Box3 b = p.prim->shape->bound(p.range);
-  if (p.prim->attrs->displacement_bound > 0) b.pad(p.prim->attrs->displacement_bound);
+  const Attributes& a = *p.prim->attrs;
+  if (a.displaces && a.displacement_bound > 0) b.pad(a.displacement_bound);
   return b;
 }
 

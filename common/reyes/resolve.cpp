@@ -40,7 +40,7 @@ Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterS
               r += w * c.r;
               g += w * c.g;
               b += w * c.b;
-              a += w * (al.r + al.g + al.b) * (1.0 / 3.0);
+              a += w * ((double(al.r) + al.g + al.b) / 3.0);
             }
           }
       }
@@ -55,7 +55,7 @@ Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterS
         const Color& c = sb.color(best);
         const Color& al = sb.alpha(best);
         wsum = 1;
-        r = c.r, g = c.g, b = c.b, a = (al.r + al.g + al.b) / 3.0;
+        r = c.r, g = c.g, b = c.b, a = (double(al.r) + al.g + al.b) / 3.0;
       }
       const double inv = 1.0 / wsum;
       tile.rgba[out * 4 + 0] = static_cast<float>(r * inv);

@@ -79,9 +79,12 @@ void SampleBuffer::write(size_t i, float z, const Color& C, const Color& O, bool
 
 namespace {
 
-struct Tri {
-  float x[3], y[3];
-};
+// Barycentric blend that returns the shared value exactly when all three agree, so an
+// opaque surface gives an opacity of exactly 1 (and the A-buffer matches the depth path).
+inline Color blend(const Color& a, const Color& b, const Color& c, float l0, float l1, float l2) {
+  if (a == b && b == c) return a;
+  return l0 * a + l1 * b + l2 * c;
+}
 
 // Edge function with a canonical vertex order, so the edge shared by two triangles gives
 // exactly opposite values on both sides and every sample is claimed once.
@@ -96,8 +99,9 @@ inline double edge(float ax, float ay, float bx, float by, double px, double py)
 
 }  // namespace
 
-void SampleBuffer::insert(const Grid& g, bool matte, bool smooth, bool backface_cull,
-                          double near_clip, double far_clip) {
+void SampleBuffer::insert(const Grid& g, const InsertOptions& opt) {
+  const bool matte = opt.matte, smooth = opt.smooth;
+  const double near_clip = opt.near_clip, far_clip = opt.far_clip;
   const int w = g.nu + 1;
   const PixelRect& R = layout_.region;
   const int S = layout_.per_pixel();
@@ -111,11 +115,12 @@ void SampleBuffer::insert(const Grid& g, bool matte, bool smooth, bool backface_
       float x0 = std::min({a.x, b.x, c.x, d.x}), x1 = std::max({a.x, b.x, c.x, d.x});
       float y0 = std::min({a.y, b.y, c.y, d.y}), y1 = std::max({a.y, b.y, c.y, d.y});
       if (x1 < R.x0 || y1 < R.y0 || x0 >= R.x1 || y0 >= R.y1) continue;
-      if (backface_cull) {
+      if (opt.backface_cull) {
         // Camera-space facing of the micropolygon from its diagonals.
         Vec3 n = glm::cross(g.P[id] - g.P[ia], g.P[ic] - g.P[ib]);
         if (glm::dot(n, g.Ng[ia]) < 0) n = -n;  // orient like the grid's normal
-        if (glm::dot(n, g.P[ia]) > 0) continue;
+        const Vec3 view = opt.perspective ? g.P[ia] : Vec3(0.0f, 0.0f, 1.0f);
+        if (glm::dot(n, view) > 0) continue;
       }
       ++stats_.micropolygons;
       const int px0 = std::max(R.x0, static_cast<int>(std::floor(x0)));
@@ -150,8 +155,8 @@ void SampleBuffer::insert(const Grid& g, bool matte, bool smooth, bool backface_
               const float z = l0 * v0.z + l1 * v1.z + l2 * v2.z;
               if (z < near_clip || z > far_clip) continue;
               if (smooth) {
-                Color C = l0 * g.Ci[t[0]] + l1 * g.Ci[t[1]] + l2 * g.Ci[t[2]];
-                Color O = l0 * g.Oi[t[0]] + l1 * g.Oi[t[1]] + l2 * g.Oi[t[2]];
+                Color C = blend(g.Ci[t[0]], g.Ci[t[1]], g.Ci[t[2]], l0, l1, l2);
+                Color O = blend(g.Oi[t[0]], g.Oi[t[1]], g.Oi[t[2]], l0, l1, l2);
                 write(si, z, C, O, matte);
               } else {
                 write(si, z, g.Ci[ia], g.Oi[ia], matte);

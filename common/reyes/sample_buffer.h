@@ -38,8 +38,11 @@ class SampleBuffer {
                const Limits& limits);
 
   // Rasterizes every micropolygon of a shaded grid whose raster positions are filled.
-  void insert(const Grid& grid, bool matte, bool smooth, bool backface_cull, double near_clip,
-              double far_clip);
+  struct InsertOptions {
+    bool matte = false, smooth = true, backface_cull = false, perspective = true;
+    double near_clip = 0, far_clip = 1e30;
+  };
+  void insert(const Grid& grid, const InsertOptions& opt);
   // Composites fragment lists; after this, color/alpha/depth hold the final sample values.
   void resolve();
 

@@ -31,6 +31,8 @@ struct Attributes {
   std::shared_ptr<const SurfaceShader> surface;
   ShaderBinding displacement;  // recorded; run by the shading-language work
   double displacement_bound = 0.0;  // camera-space units
+  // True only when a displacement shader will really run: the bound grows only then.
+  bool displaces = false;
   std::vector<int> lights;          // indices into Scene::lights that are on
   Basis ubasis, vbasis;
   std::string identifier;  // Attribute "identifier" "name"

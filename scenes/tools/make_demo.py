@@ -77,7 +77,7 @@ def main():
     w('PixelFilter "gaussian" 2 2\nProjection "perspective" "fov" 35\nShadingRate 1\n')
     w('Translate 0 0 11\nRotate -115 1 0 0\nRotate -30 0 0 1\nTranslate 0 0 -1.3\n')
     w('WorldBegin\n  LightSource "ambientlight" 1 "intensity" 0.08\n')
-    w('  LightSource "spotlight" 2 "from" [-6 -8 9] "to" [0 0 1] "intensity" 110 '
+    w('  LightSource "spotlight" 2 "from" [-9 3 10] "to" [0 0 1] "intensity" 110 '
       '"coneangle" 0.5 "conedeltaangle" 0.1 "lightcolor" [1 0.95 0.85]\n')
     w('  LightSource "distantlight" 3 "from" [8 4 3] "to" [0 0 0] "intensity" 0.35 '
       '"lightcolor" [0.6 0.7 1]\n')

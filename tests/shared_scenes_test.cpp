@@ -1,0 +1,77 @@
+// Real-world RIB from ../shared/scenes: every scene either renders (with a warning that names
+// each feature it uses that is not supported yet) or fails with a clear message.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "common/reyes/frame_renderer.h"
+#include "common/rib/scene_loader.h"
+
+namespace reyes {
+namespace {
+
+struct Expect {
+  const char* file;
+  std::vector<const char*> warnings;  // substrings that must appear
+};
+
+const std::vector<Expect> kScenes = {
+    {"aqsis/archives/bike.rib", {"framebuffer"}},
+    {"aqsis/cubescene.rib", {"displacement shader \"lumpy_sin\"", "surface shader \"default\""}},
+    {"aqsis/cubescene_dof.rib", {"DepthOfField is not supported yet"}},
+    {"aqsis/mb_noise_test.rib", {"motion blur is not supported yet"}},
+    {"aqsis/simpledeformation.rib", {"motion blur is not supported yet"}},
+    {"aqsis/motionblur/camera.rib", {"motion blur is not supported yet"}},
+    {"aqsis/motionblur/deformation.rib", {"SubdivisionMesh is not supported yet", "Curves", "Points"}},
+    {"aqsis/objectinstance/singlepolygon.rib", {}},
+    {"aqsis/subdivision/creases.rib", {"SubdivisionMesh is not supported yet"}},
+    {"aqsis/tenpatch.rib", {}},
+    {"aqsis/vase/vase.rib", {"light shader \"shadowspot\"", "displacement shader \"dented\"", "MakeShadow"}},
+};
+
+void PrintTo(const Expect& e, std::ostream* os) { *os << e.file; }
+
+class SharedScenes : public ::testing::TestWithParam<Expect> {};
+
+TEST_P(SharedScenes, RendersOrFailsClearly) {
+  const Expect& e = GetParam();
+  std::filesystem::path path = std::filesystem::path(REYES_SHARED_SCENES_DIR) / e.file;
+  if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared scenes not present: " << path;
+  Diagnostics diag;
+  diag.set_quiet(true);
+  BuildResult r = load_rib_file(path, diag);
+  ASSERT_TRUE(r.ok()) << r.errors[0];
+  ASSERT_FALSE(r.frames.empty());
+  std::vector<std::string> w = diag.warnings();
+  for (const char* want : e.warnings) {
+    bool found = false;
+    for (const auto& s : w) found = found || s.find(want) != std::string::npos;
+    EXPECT_TRUE(found) << "no warning mentions " << want;
+  }
+  for (const auto& s : w) EXPECT_NE(s.find(".rib:"), std::string::npos) << "warning without a location: " << s;
+  for (const auto& frame : r.frames) {
+    // Render at a reduced size to keep the suite fast; the camera is rebuilt for it.
+    Scene small = *frame;
+    double scale = std::min(1.0, 160.0 / std::max(small.options.xres, small.options.yres));
+    small.options.xres = std::max(1, int(small.options.xres * scale));
+    small.options.yres = std::max(1, int(small.options.yres * scale));
+    small.options.xsamples = std::min(small.options.xsamples, 2);
+    small.options.ysamples = std::min(small.options.ysamples, 2);
+    small.camera = Camera(small.options);
+    RenderSettings settings;
+    settings.threads = 2;
+    FrameResult fr = render_frame(small, settings);
+    for (float v : fr.image.rgba()) ASSERT_TRUE(std::isfinite(v)) << "non-finite pixel";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Aqsis, SharedScenes, ::testing::ValuesIn(kScenes), [](const auto& info) {
+  std::string n = info.param.file;
+  for (char& c : n)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  return n;
+});
+
+}  // namespace
+}  // namespace reyes

@@ -1,0 +1,30 @@
+#pragma once
+// Helpers shared by the tests: render RIB text in-process and read pixels back.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "common/reyes/frame_renderer.h"
+#include "common/rib/scene_loader.h"
+
+namespace reyes::test {
+
+struct Rendered {
+  BuildResult built;
+  FrameResult frame;
+  std::vector<std::string> warnings;
+};
+
+// Parses and renders the first frame of `rib`; fails the test on scene errors.
+Rendered render_text(const std::string& rib, RenderSettings settings = {});
+
+// Parses only.
+BuildResult load_text(const std::string& rib, Diagnostics& diag,
+                      const std::string& root = std::string(REYES_TEST_SCENES_DIR));
+
+inline float pixel(const FrameImage& im, int x, int y, int c) {
+  const PixelRect& r = im.rect();
+  return im.rgba()[(size_t(y - r.y0) * r.width() + (x - r.x0)) * 4 + c];
+}
+
+}  // namespace reyes::test
