@@ -88,6 +88,9 @@ int run_render_command(const RenderCommandOptions& opt) {
     if (fr.stats.eye_culled > 0)
       diag.warn(label + ": " + std::to_string(fr.stats.eye_culled) +
                 " pieces straddling the eye plane were dropped after \"eyesplits\" splits");
+    if (fr.stats.depth_clamped > 0)
+      diag.warn(label + ": " + std::to_string(fr.stats.depth_clamped) +
+                " pieces reached limit \"splitdepth\" and were diced coarser than ShadingRate");
     if (fr.stats.fragments_dropped > 0)
       diag.warn(label + ": " + std::to_string(fr.stats.fragments_dropped) +
                 " fragments beyond limit \"fragments\" per sample were dropped");
