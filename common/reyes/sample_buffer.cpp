@@ -86,16 +86,21 @@ inline Color blend(const Color& a, const Color& b, const Color& c, float l0, flo
   return l0 * a + l1 * b + l2 * c;
 }
 
-// Edge function with a canonical vertex order, so the edge shared by two triangles gives
-// exactly opposite values on both sides and every sample is claimed once.
-inline double edge(float ax, float ay, float bx, float by, double px, double py) {
-  if (bx < ax || (bx == ax && by < ay)) {
-    std::swap(ax, bx);
-    std::swap(ay, by);
-    return -((double(bx) - ax) * (py - ay) - (double(by) - ay) * (px - ax));
+// An edge function with a canonical vertex order (lexicographically smaller endpoint
+// first), so the edge shared by two triangles gives exactly opposite values on both sides
+// and every sample on it is claimed once. Set up once per triangle, evaluated per sample.
+struct Edge {
+  double ax, ay, dx, dy;
+  Edge(float x0, float y0, float x1, float y1) {
+    if (x1 < x0 || (x1 == x0 && y1 < y0)) {
+      std::swap(x0, x1);
+      std::swap(y0, y1);
+    }
+    ax = x0, ay = y0, dx = double(x1) - x0, dy = double(y1) - y0;
   }
-  return (double(bx) - ax) * (py - ay) - (double(by) - ay) * (px - ax);
-}
+  // The same value whichever triangle asks.
+  double canonical(double px, double py) const { return dx * (py - ay) - dy * (px - ax); }
+};
 
 }  // namespace
 
@@ -130,27 +135,33 @@ void SampleBuffer::insert(const Grid& g, const InsertOptions& opt) {
       const int tris[2][3] = {{ia, ib, id}, {ia, id, ic}};
       for (const auto& t : tris) {
         const Vec3 &v0 = g.raster[t[0]], &v1 = g.raster[t[1]], &v2 = g.raster[t[2]];
-        const double e01_2 = edge(v0.x, v0.y, v1.x, v1.y, v2.x, v2.y);
-        const double e12_0 = edge(v1.x, v1.y, v2.x, v2.y, v0.x, v0.y);
-        const double e20_1 = edge(v2.x, v2.y, v0.x, v0.y, v1.x, v1.y);
+        const Edge E01(v0.x, v0.y, v1.x, v1.y), E12(v1.x, v1.y, v2.x, v2.y), E20(v2.x, v2.y, v0.x, v0.y);
+        // Each edge's value at the opposite vertex: its sign says which side is inside.
+        const double e01_2 = E01.canonical(v2.x, v2.y), e12_0 = E12.canonical(v0.x, v0.y),
+                     e20_1 = E20.canonical(v1.x, v1.y);
         if (e01_2 == 0.0 || e12_0 == 0.0 || e20_1 == 0.0) continue;  // degenerate
         const float tx0 = std::min({v0.x, v1.x, v2.x}), tx1 = std::max({v0.x, v1.x, v2.x});
         const float ty0 = std::min({v0.y, v1.y, v2.y}), ty1 = std::max({v0.y, v1.y, v2.y});
-        for (int py = py0; py <= py1; ++py)
-          for (int px = px0; px <= px1; ++px) {
+        const int qx0 = std::max(px0, static_cast<int>(std::floor(tx0)));
+        const int qx1 = std::min(px1, static_cast<int>(std::floor(tx1)));
+        const int qy0 = std::max(py0, static_cast<int>(std::floor(ty0)));
+        const int qy1 = std::min(py1, static_cast<int>(std::floor(ty1)));
+        const double inv01 = 1.0 / e01_2, inv12 = 1.0 / e12_0;
+        for (int py = qy0; py <= qy1; ++py)
+          for (int px = qx0; px <= qx1; ++px) {
             const size_t base = layout_.pixel_base(px, py);
             for (int k = 0; k < S; ++k) {
               const size_t si = base + k;
               const float sx = x_[si], sy = y_[si];
               if (sx < tx0 || sx > tx1 || sy < ty0 || sy > ty1) continue;
-              const double e01 = edge(v0.x, v0.y, v1.x, v1.y, sx, sy);
-              const double e12 = edge(v1.x, v1.y, v2.x, v2.y, sx, sy);
-              const double e20 = edge(v2.x, v2.y, v0.x, v0.y, sx, sy);
+              const double e01 = E01.canonical(sx, sy);
+              const double e12 = E12.canonical(sx, sy);
+              const double e20 = E20.canonical(sx, sy);
               // Inside: same side as the opposite vertex; on the edge, the side where the
               // canonical edge function is positive takes the sample.
               auto in = [](double e, double ref) { return e * ref > 0.0 || (e == 0.0 && ref > 0.0); };
               if (!in(e01, e01_2) || !in(e12, e12_0) || !in(e20, e20_1)) continue;
-              const float l2 = static_cast<float>(e01 / e01_2), l0 = static_cast<float>(e12 / e12_0);
+              const float l2 = static_cast<float>(e01 * inv01), l0 = static_cast<float>(e12 * inv12);
               const float l1 = 1.0f - l0 - l2;
               const float z = l0 * v0.z + l1 * v1.z + l2 * v2.z;
               if (z < near_clip || z > far_clip) continue;
