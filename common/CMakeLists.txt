@@ -1,6 +1,7 @@
 # The renderer core: everything the `reyes` CLI, the farm's workers and the tests share.
 add_library(reyes_core STATIC
   core/diagnostics.cpp
+  core/sha256.cpp
   rib/rib_request.cpp
   rib/tokenizer.cpp
   rib/parser.cpp
@@ -31,11 +32,16 @@ add_library(reyes_core STATIC
   reyes/pixel_filter.cpp
   reyes/resolve.cpp
   reyes/frame_setup.cpp
+  reyes/grid_cache.cpp
   reyes/bucket_renderer.cpp
   reyes/frame_renderer.cpp
   image/tile.cpp
   image/image_writer.cpp
+  image/tile_codec.cpp
+  bundle/manifest.cpp
+  bundle/blob_store.cpp
+  bundle/bundle_packer.cpp
 )
 target_include_directories(reyes_core PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(reyes_core PUBLIC glm::glm spdlog::spdlog TBB::tbb PkgConfig::OIIO ZLIB::ZLIB)
+target_link_libraries(reyes_core PUBLIC glm::glm spdlog::spdlog TBB::tbb PkgConfig::OIIO ZLIB::ZLIB OpenSSL::Crypto)
 target_compile_definitions(reyes_core PUBLIC GLM_FORCE_CXX17 REYES_VERSION="${PROJECT_VERSION}")

@@ -62,7 +62,6 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
   st.used_fragments = st.used_fragments || transparent;
 
   std::vector<Piece> stack;
-  Grid grid;
   for (uint32_t index : cand) {
     const ScenePrimitive& prim = scene.primitives[index];
     stack.clear();
@@ -84,11 +83,19 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         continue;
       }
       if (d.depth_clamped) ++st.depth_clamped;
-      dice(piece, d.nu, d.nv, grid);
-      ++st.grids;
-      st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
-      shade_grid(scene, *prim.attrs, grid);
-      project_grid(cam, grid);
+      std::shared_ptr<const Grid> shaded;
+      const GridCache::Key key = GridCache::key_of(index, piece.range);
+      if (ctx.grids) shaded = ctx.grids->find(key);
+      if (!shaded) {
+        auto fresh = std::make_shared<Grid>();
+        dice(piece, d.nu, d.nv, *fresh);
+        ++st.grids;
+        st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
+        shade_grid(scene, *prim.attrs, *fresh);
+        project_grid(cam, *fresh);
+        if (ctx.grids) ctx.grids->insert(key, fresh);
+        shaded = std::move(fresh);
+      }
       SampleBuffer::InsertOptions io;
       io.matte = prim.attrs->matte;
       io.smooth = prim.attrs->smooth_shading;
@@ -96,7 +103,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
       io.perspective = cam.perspective();
       io.near_clip = cam.near_clip();
       io.far_clip = cam.far_clip();
-      samples.insert(grid, io);
+      samples.insert(*shaded, io);
     }
   }
   samples.resolve();

@@ -6,6 +6,7 @@
 #include "common/core/diagnostics.h"
 #include "common/image/tile.h"
 #include "common/reyes/frame_setup.h"
+#include "common/reyes/grid_cache.h"
 #include "common/scene/scene.h"
 
 namespace reyes {
@@ -20,6 +21,8 @@ struct BucketStats {
 
 struct BucketContext {
   BucketStats stats;
+  // Grids shared with neighbouring buckets; optional (nullptr: dice everything here).
+  GridCache* grids = nullptr;
 };
 
 Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect& bucket,

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <memory>
 #include <mutex>
 
 namespace reyes {
@@ -27,6 +28,8 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
   std::vector<PixelRect> buckets = make_buckets(scene.camera.image_rect(), bw, bh);
   result.buckets = static_cast<int>(buckets.size());
   FrameSetup setup(scene);
+  std::unique_ptr<GridCache> cache;
+  if (settings.grid_cache_bytes > 0) cache = std::make_unique<GridCache>(settings.grid_cache_bytes);
   std::mutex mu;
   std::atomic<int> done{0};
   std::exception_ptr failure;
@@ -41,6 +44,7 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
         }
         try {
           BucketContext ctx;
+          ctx.grids = cache.get();
           Tile tile = render_bucket(scene, setup, buckets[i], ctx);
           std::lock_guard lock(mu);
           result.image.place(tile);
@@ -55,6 +59,7 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
     });
   });
   if (failure) std::rethrow_exception(failure);
+  if (cache) result.grids_shaded_again = cache->shaded_again();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -16,11 +16,14 @@ struct RenderSettings {
   std::optional<int> bucket_size;   // overrides Option "limits" "bucketsize"
   // Called after each bucket with (done, total), from worker threads, serialized.
   std::function<void(int, int)> progress;
+  // Bytes of shaded grids kept for neighbouring buckets (0: no sharing).
+  size_t grid_cache_bytes = 256u << 20;
 };
 
 struct FrameResult {
   FrameImage image;
   BucketStats stats;
+  uint64_t grids_shaded_again = 0;  // grids shaded for more than one bucket
   int buckets = 0;
   double seconds = 0;
 };

@@ -32,26 +32,30 @@ float sinc_1d(float x) {
 
 }  // namespace
 
-float filter_weight(const FilterSpec& f, float dx, float dy) {
-  const float hx = 0.5f * f.xwidth, hy = 0.5f * f.ywidth;
-  if (std::abs(dx) > hx || std::abs(dy) > hy) return 0.0f;
-  switch (f.kind) {
+float filter_weight_1d(FilterKind kind, float d, float width) {
+  const float h = 0.5f * width;
+  if (std::abs(d) > h) return 0.0f;
+  switch (kind) {
     case FilterKind::Box:
       return 1.0f;
     case FilterKind::Triangle:
-      return (1.0f - std::abs(dx) / hx) * (1.0f - std::abs(dy) / hy);
+      return 1.0f - std::abs(d) / h;
     case FilterKind::Gaussian: {
-      float x = dx / hx, y = dy / hy;
-      return std::exp(-2.0f * (x * x + y * y));
+      float x = d / h;
+      return std::exp(-2.0f * x * x);
     }
     case FilterKind::CatmullRom:
-      return catmull_rom_1d(2.0f * dx / hx) * catmull_rom_1d(2.0f * dy / hy);
+      return catmull_rom_1d(2.0f * d / h);
     case FilterKind::Sinc:
-      return sinc_1d(dx) * sinc_1d(dy);
+      return sinc_1d(d);
     case FilterKind::Mitchell:
-      return mitchell_1d(2.0f * dx / hx) * mitchell_1d(2.0f * dy / hy);
+      return mitchell_1d(2.0f * d / h);
   }
   return 0.0f;
+}
+
+float filter_weight(const FilterSpec& f, float dx, float dy) {
+  return filter_weight_1d(f.kind, dx, f.xwidth) * filter_weight_1d(f.kind, dy, f.ywidth);
 }
 
 int filter_apron(const FilterSpec& f) {

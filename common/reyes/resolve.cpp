@@ -17,6 +17,27 @@ Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterS
   const int apron = filter_apron(filter);
   const float hx = 0.5f * filter.xwidth, hy = 0.5f * filter.ywidth;
   const bool tiny = hx < 0.5f / L.xs && hy < 0.5f / L.ys;  // narrower than a stratum
+  // Separable weights, computed once per sample: wx[i][k] is the weight of sample i for the
+  // output column k pixels left or right of its own (k + apron indexes), wy likewise.
+  const int taps = 2 * apron + 1;
+  const PixelRect& R = L.region;
+  std::vector<float> wx, wy;
+  if (!tiny) {
+    wx.resize(L.count() * taps);
+    wy.resize(L.count() * taps);
+    for (int qy = R.y0; qy < R.y1; ++qy)
+      for (int qx = R.x0; qx < R.x1; ++qx) {
+        const size_t base = L.pixel_base(qx, qy);
+        for (int k = 0; k < S; ++k) {
+          const size_t i = base + k;
+          for (int t = 0; t < taps; ++t) {
+            const float cx = qx + (t - apron) + 0.5f, cy = qy + (t - apron) + 0.5f;
+            wx[i * taps + t] = filter_weight_1d(filter.kind, sb.x()[i] - cx, filter.xwidth);
+            wy[i * taps + t] = filter_weight_1d(filter.kind, sb.y()[i] - cy, filter.ywidth);
+          }
+        }
+      }
+  }
   size_t out = 0;
   for (int y = bucket.y0; y < bucket.y1; ++y)
     for (int x = bucket.x0; x < bucket.x1; ++x, ++out) {
@@ -30,9 +51,11 @@ Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterS
         for (int qy = y - apron; qy <= y + apron; ++qy)
           for (int qx = x - apron; qx <= x + apron; ++qx) {
             const size_t base = L.pixel_base(qx, qy);
+            // This output pixel seen from the sample's pixel: offset x - qx in [-apron, apron].
+            const int tx = x - qx + apron, ty = y - qy + apron;
             for (int k = 0; k < S; ++k) {
               const size_t i = base + k;
-              float w = filter_weight(filter, sb.x()[i] - cx, sb.y()[i] - cy);
+              const float w = wx[i * taps + tx] * wy[i * taps + ty];
               if (w == 0.0f) continue;
               const Color& c = sb.color(i);
               const Color& al = sb.alpha(i);

@@ -1,0 +1,11 @@
+add_library(reyes_coordinator_lib STATIC
+  job_manager.cpp
+  job_store.cpp
+  scene_analysis.cpp
+  frame_writer.cpp
+  coordinator_service.cpp
+  coordinator.cpp)
+target_link_libraries(reyes_coordinator_lib PUBLIC reyes_core reyes_proto SQLite::SQLite3)
+
+add_executable(reyes-coordinator main.cpp)
+target_link_libraries(reyes-coordinator PRIVATE reyes_coordinator_lib CLI11::CLI11)

@@ -1,0 +1,90 @@
+#include "coordinator/coordinator.h"
+
+#include <grpcpp/grpcpp.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+#include "common/bundle/blob_store.h"
+#include "coordinator/coordinator_service.h"
+#include "coordinator/frame_writer.h"
+#include "coordinator/scene_analysis.h"
+#include "common/core/sha256.h"
+
+namespace reyes {
+
+namespace {
+double wall_now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+Coordinator::Coordinator(CoordinatorConfig cfg) : cfg_(std::move(cfg)) {}
+
+Coordinator::~Coordinator() { shutdown(); }
+
+bool Coordinator::start(std::string* error) {
+  try {
+    std::filesystem::create_directories(cfg_.data_dir);
+    store_ = std::make_unique<JobStore>(cfg_.data_dir / "coordinator.db");
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+  blobs_ = std::make_unique<BlobStore>(cfg_.data_dir / "blobs");
+  manager_ = std::make_unique<JobManager>(cfg_.scheduler, store_.get(), wall_now, cfg_.version);
+  // Resume what a previous run left: finished buckets keep their tiles.
+  for (const auto& stored : store_->load_all()) {
+    std::string key = sha256_hex(stored.job.manifest.serialize()).substr(0, 24);
+    SceneAnalysis a = analyze_bundle(stored.job.manifest, *blobs_, cfg_.data_dir / "scenes" / key);
+    manager_->restore(stored, std::move(a.frames), job_finished(stored.job.state) ? "" : a.error);
+    if (!job_finished(stored.job.state)) spdlog::info("resumed job {}", stored.job.id);
+  }
+  farm_ = std::make_unique<FarmServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &stopping_);
+  workers_ = std::make_unique<WorkersServiceImpl>(manager_.get(), blobs_.get(), &cfg_);
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(cfg_.listen, grpc::InsecureServerCredentials(), &port_);
+  builder.SetMaxReceiveMessageSize(cfg_.max_message_bytes);
+  builder.SetMaxSendMessageSize(cfg_.max_message_bytes);
+  builder.RegisterService(farm_.get());
+  builder.RegisterService(workers_.get());
+  server_ = builder.BuildAndStart();
+  if (!server_ || port_ == 0) {
+    if (error) *error = "cannot listen on " + cfg_.listen;
+    return false;
+  }
+  background_ = std::thread([this] { background_loop(); });
+  spdlog::info("coordinator listening on port {} with data in {}", port_, cfg_.data_dir.string());
+  return true;
+}
+
+void Coordinator::background_loop() {
+  while (!stopping_.load()) {
+    manager_->expire();
+    for (const auto& [job_id, frame] : manager_->frames_to_write()) {
+      auto job = manager_->job(job_id);
+      if (!job) continue;
+      try {
+        auto names = write_frame(cfg_.data_dir, *job, frame);
+        manager_->frame_written(job_id, frame, names);
+        spdlog::info("job {} frame {} written", job_id, job->frames[frame].spec.number);
+      } catch (const std::exception& e) {
+        spdlog::error("job {} frame {}: {}", job_id, frame, e.what());
+        manager_->fail("", "", job_id, frame, {}, true, std::string("cannot write the frame: ") + e.what());
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+}
+
+void Coordinator::shutdown() {
+  if (stopping_.exchange(true)) return;
+  if (server_) server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  if (background_.joinable()) background_.join();
+}
+
+void Coordinator::wait() {
+  if (server_) server_->Wait();
+}
+
+}  // namespace reyes

@@ -1,0 +1,61 @@
+#pragma once
+// The coordinator process's core: owns the job store, the job manager, the blob store and
+// the gRPC server, plus a background loop that expires leases and writes finished frames.
+// Used by reyes-coordinator and by the embedded farm of `reyes render`.
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "coordinator/job_manager.h"
+
+namespace grpc {
+class Server;
+}
+
+namespace reyes {
+
+class BlobStore;
+class FarmServiceImpl;
+class WorkersServiceImpl;
+
+struct CoordinatorConfig {
+  std::string listen = "127.0.0.1:7070";  // host:port; port 0 picks a free port
+  std::filesystem::path data_dir;
+  SchedulerConfig scheduler;
+  long long max_blob_bytes = 1LL << 30;
+  long long max_bundle_bytes = 4LL << 30;
+  size_t max_bundle_files = 100000;
+  int max_message_bytes = 64 << 20;
+  std::string version = REYES_VERSION;
+};
+
+class Coordinator {
+ public:
+  explicit Coordinator(CoordinatorConfig cfg);
+  ~Coordinator();
+  // Opens the store, restores unfinished jobs, binds and starts serving.
+  bool start(std::string* error);
+  int port() const { return port_; }
+  // Stops serving and the background loop; safe to call twice.
+  void shutdown();
+  void wait();
+  JobManager& manager() { return *manager_; }
+
+ private:
+  void background_loop();
+
+  CoordinatorConfig cfg_;
+  std::unique_ptr<JobStore> store_;
+  std::unique_ptr<JobManager> manager_;
+  std::unique_ptr<BlobStore> blobs_;
+  std::unique_ptr<FarmServiceImpl> farm_;
+  std::unique_ptr<WorkersServiceImpl> workers_;
+  std::unique_ptr<grpc::Server> server_;
+  std::thread background_;
+  std::atomic<bool> stopping_{false};
+  int port_ = 0;
+};
+
+}  // namespace reyes

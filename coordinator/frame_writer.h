@@ -1,0 +1,27 @@
+#pragma once
+// Stitches a finished frame from its tile files (placement only) and writes its displays
+// into the job's output folder.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "coordinator/job_types.h"
+
+namespace reyes {
+
+// Where a bucket's tile lives under the coordinator's data folder.
+std::filesystem::path tile_path(const std::filesystem::path& data_dir, const std::string& job,
+                                int frame, int bucket, const std::string& digest);
+
+// Output names for every frame's displays: the display's file name (no folders), with the
+// frame number added when several frames would write the same name.
+std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& frames,
+                                                   const std::string& scene_stem);
+
+// Returns the names written; throws std::runtime_error when a tile is missing or corrupt
+// or an image cannot be written.
+std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const JobRec& job, int frame);
+
+std::filesystem::path output_dir(const std::filesystem::path& data_dir, const std::string& job);
+
+}  // namespace reyes

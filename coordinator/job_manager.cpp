@@ -1,0 +1,440 @@
+#include "coordinator/job_manager.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <random>
+
+namespace reyes {
+
+const char* job_state_name(JobState s) {
+  switch (s) {
+    case JobState::Queued: return "queued";
+    case JobState::Running: return "running";
+    case JobState::Done: return "done";
+    case JobState::Failed: return "failed";
+    case JobState::Cancelled: return "cancelled";
+  }
+  return "?";
+}
+
+std::vector<PixelRect> bucket_grid(const PixelRect& image, int bw, int bh) {
+  std::vector<PixelRect> out;
+  for (int y = image.y0; y < image.y1; y += bh)
+    for (int x = image.x0; x < image.x1; x += bw)
+      out.push_back({x, y, std::min(x + bw, image.x1), std::min(y + bh, image.y1)});
+  return out;
+}
+
+JobManager::JobManager(SchedulerConfig cfg, JobStore* store, Clock clock, std::string version)
+    : cfg_(cfg), store_(store), now_(std::move(clock)), version_(std::move(version)) {
+  std::random_device rd;
+  next_id_ = (static_cast<unsigned long long>(rd()) << 20) ^ static_cast<unsigned long long>(now_() * 1000);
+}
+
+JobRec* JobManager::find_locked(const std::string& id) {
+  for (auto& j : jobs_)
+    if (j.id == id) return &j;
+  return nullptr;
+}
+
+static std::vector<FrameRec> make_frames(std::vector<FrameSpec> specs, int bucket_size) {
+  std::vector<FrameRec> frames;
+  for (auto& spec : specs) {
+    if (bucket_size > 0) spec.bucket_w = spec.bucket_h = bucket_size;
+    FrameRec f;
+    f.spec = std::move(spec);
+    for (const PixelRect& r : bucket_grid(f.spec.image, f.spec.bucket_w, f.spec.bucket_h))
+      f.buckets.push_back(BucketRec{r});
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+std::string JobManager::submit(const std::string& name, int priority, const Manifest& manifest,
+                               int bucket_size, std::vector<FrameSpec> frames, const std::string& error) {
+  std::lock_guard lock(mu_);
+  JobRec j;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "j%012llx", (next_id_++) & 0xffffffffffffULL);
+  j.id = buf;
+  j.name = name;
+  j.priority = priority;
+  j.seq = next_seq_++;
+  j.manifest = manifest;
+  j.bucket_size = bucket_size;
+  j.started = now_();
+  j.frames = make_frames(std::move(frames), bucket_size);
+  if (!error.empty()) {
+    j.state = JobState::Failed;
+    j.error = error;
+    j.finished = j.started;
+  } else if (j.frames.empty()) {
+    j.state = JobState::Failed;
+    j.error = "the scene has no frame to render (no WorldBegin/WorldEnd)";
+    j.finished = j.started;
+  }
+  if (store_) store_->insert_job(j);
+  jobs_.push_back(std::move(j));
+  touch_locked();
+  return jobs_.back().id;
+}
+
+void JobManager::restore(const JobStore::StoredJob& stored, std::vector<FrameSpec> frames,
+                         const std::string& error) {
+  std::lock_guard lock(mu_);
+  JobRec j = stored.job;
+  next_seq_ = std::max(next_seq_, j.seq + 1);
+  if (!job_finished(j.state)) {
+    j.frames = make_frames(std::move(frames), j.bucket_size);
+    for (const auto& b : stored.buckets) {
+      if (b.frame < 0 || b.frame >= (int)j.frames.size()) continue;
+      auto& fr = j.frames[b.frame];
+      if (b.bucket < 0 || b.bucket >= (int)fr.buckets.size()) continue;
+      auto& br = fr.buckets[b.bucket];
+      br.attempts = b.attempts;
+      if (b.state == int(BucketState::Done)) {
+        br.state = BucketState::Done;
+        br.tile_digest = b.digest;
+        ++fr.done;
+      }
+    }
+    for (const auto& [f, outs] : stored.written_frames)
+      if (f >= 0 && f < (int)j.frames.size()) {
+        j.frames[f].written = true;
+        j.frames[f].outputs = outs;
+      }
+    if (!error.empty()) fail_job_locked(j, "scene cannot be loaded again after restart: " + error);
+  } else {
+    j.frames = make_frames(std::move(frames), j.bucket_size);
+    for (const auto& [f, outs] : stored.written_frames)
+      if (f >= 0 && f < (int)j.frames.size()) {
+        j.frames[f].written = true;
+        j.frames[f].outputs = outs;
+        j.frames[f].done = static_cast<int>(j.frames[f].buckets.size());
+      }
+  }
+  jobs_.push_back(std::move(j));
+  touch_locked();
+}
+
+bool JobManager::cancel(const std::string& job_id) {
+  std::lock_guard lock(mu_);
+  JobRec* j = find_locked(job_id);
+  if (!j) return false;
+  if (!job_finished(j->state)) {
+    j->state = JobState::Cancelled;
+    j->finished = now_();
+    for (auto it = leases_.begin(); it != leases_.end();)
+      it = it->second.job == job_id ? leases_.erase(it) : std::next(it);
+    if (store_) store_->update_job(*j);
+    touch_locked();
+  }
+  return true;
+}
+
+std::optional<JobRec> JobManager::job(const std::string& id) const {
+  std::lock_guard lock(mu_);
+  for (const auto& j : jobs_)
+    if (j.id == id) return j;
+  return std::nullopt;
+}
+
+std::vector<JobRec> JobManager::jobs() const {
+  std::lock_guard lock(mu_);
+  return jobs_;
+}
+
+int JobManager::workers_busy(const std::string& job_id) const {
+  std::lock_guard lock(mu_);
+  std::set<std::string> w;
+  for (const auto& [id, l] : leases_)
+    if (l.job == job_id) w.insert(l.worker);
+  return static_cast<int>(w.size());
+}
+
+std::string JobManager::register_worker(const std::string& name, const std::string& version,
+                                        int cores, std::string* error) {
+  if (version != version_) {
+    if (error)
+      *error = "worker version \"" + version + "\" does not match coordinator version \"" +
+               version_ + "\"; run the same release on both";
+    return "";
+  }
+  std::lock_guard lock(mu_);
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "w%012llx", (next_id_++) & 0xffffffffffffULL);
+  WorkerRec w{buf, name, std::max(1, cores), now_(), false};
+  workers_[w.id] = w;
+  touch_locked();
+  spdlog::info("worker {} ({}) registered with {} cores", w.id, name, w.cores);
+  return w.id;
+}
+
+std::optional<LeaseGrant> JobManager::lease(const std::string& worker_id, int max_buckets,
+                                            bool* unknown_worker) {
+  std::lock_guard lock(mu_);
+  auto wit = workers_.find(worker_id);
+  if (wit == workers_.end()) {
+    if (unknown_worker) *unknown_worker = true;
+    return std::nullopt;
+  }
+  wit->second.last_seen = now_();
+  const bool alone = workers_.size() <= 1;
+  max_buckets = std::clamp(max_buckets, 1, cfg_.max_buckets_per_lease);
+  // Highest priority first, then the oldest job.
+  std::vector<JobRec*> order;
+  for (auto& j : jobs_)
+    if (!job_finished(j.state)) order.push_back(&j);
+  std::sort(order.begin(), order.end(), [](const JobRec* a, const JobRec* b) {
+    return a->priority != b->priority ? a->priority > b->priority : a->seq < b->seq;
+  });
+  for (JobRec* j : order) {
+    if (j->worker_failures[worker_id] >= cfg_.max_worker_failures && !alone) continue;
+    for (size_t f = 0; f < j->frames.size(); ++f) {
+      auto& fr = j->frames[f];
+      auto eligible = [&](const BucketRec& b) {
+        return b.state == BucketState::Pending && (alone || !b.tried_by.count(worker_id));
+      };
+      size_t first = 0;
+      while (first < fr.buckets.size() && !eligible(fr.buckets[first])) ++first;
+      if (first == fr.buckets.size()) continue;
+      // A run of adjacent pending buckets (row order), so the worker can share grids.
+      LeaseRec lease;
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "l%012llx", (next_id_++) & 0xffffffffffffULL);
+      lease.id = buf;
+      lease.worker = worker_id;
+      lease.job = j->id;
+      lease.frame = static_cast<int>(f);
+      lease.deadline = now_() + cfg_.lease_seconds;
+      LeaseGrant g;
+      for (size_t k = first; k < fr.buckets.size() && (int)lease.buckets.size() < max_buckets; ++k) {
+        if (!eligible(fr.buckets[k])) break;
+        fr.buckets[k].state = BucketState::Leased;
+        fr.buckets[k].lease_id = lease.id;
+        lease.buckets.push_back(static_cast<int>(k));
+        g.buckets.push_back({static_cast<int>(k), fr.buckets[k].rect});
+      }
+      if (j->state == JobState::Queued) {
+        j->state = JobState::Running;
+        if (store_) store_->update_job(*j);
+      }
+      g.lease_id = lease.id;
+      g.job_id = j->id;
+      g.frame = lease.frame;
+      g.manifest = j->manifest;
+      g.bucket_size = fr.spec.bucket_w;
+      g.deadline = lease.deadline;
+      leases_[lease.id] = std::move(lease);
+      touch_locked();
+      return g;
+    }
+  }
+  return std::nullopt;
+}
+
+std::vector<std::string> JobManager::heartbeat(const std::string& worker_id,
+                                               const std::vector<std::string>& lease_ids,
+                                               bool* unknown_worker) {
+  std::lock_guard lock(mu_);
+  std::vector<std::string> cancelled;
+  auto wit = workers_.find(worker_id);
+  if (wit == workers_.end()) {
+    if (unknown_worker) *unknown_worker = true;
+    return lease_ids;
+  }
+  wit->second.last_seen = now_();
+  for (const auto& id : lease_ids) {
+    auto it = leases_.find(id);
+    if (it == leases_.end() || it->second.worker != worker_id) {
+      cancelled.push_back(id);
+      continue;
+    }
+    it->second.deadline = now_() + cfg_.lease_seconds;
+  }
+  return cancelled;
+}
+
+void JobManager::release_lease_locked(const LeaseRec& lease, bool count_attempt) {
+  JobRec* j = find_locked(lease.job);
+  if (!j || job_finished(j->state)) return;
+  auto& fr = j->frames[lease.frame];
+  for (int k : lease.buckets) {
+    auto& b = fr.buckets[k];
+    if (b.state != BucketState::Leased || b.lease_id != lease.id) continue;
+    b.state = BucketState::Pending;
+    b.lease_id.clear();
+    if (!count_attempt) continue;
+    b.tried_by.insert(lease.worker);
+    ++b.attempts;
+    if (store_) store_->set_bucket_attempts(j->id, lease.frame, k, b.attempts);
+    if (b.attempts >= cfg_.max_attempts) {
+      fail_job_locked(*j, "bucket " + std::to_string(k) + " of frame " +
+                              std::to_string(fr.spec.number) + " failed " + std::to_string(b.attempts) +
+                              " times (limit " + std::to_string(cfg_.max_attempts) + ")");
+      return;
+    }
+  }
+}
+
+CompleteResult JobManager::complete(const std::string& worker_id, const std::string& lease_id,
+                                    const std::string& job_id, int frame, int bucket,
+                                    const std::string& digest, long long grids_again) {
+  std::lock_guard lock(mu_);
+  CompleteResult r;
+  JobRec* j = find_locked(job_id);
+  if (!j) {
+    r.reason = "unknown job";
+    return r;
+  }
+  if (job_finished(j->state)) {
+    r.reason = std::string("job is ") + job_state_name(j->state);
+    return r;
+  }
+  if (frame < 0 || frame >= (int)j->frames.size() || bucket < 0 ||
+      bucket >= (int)j->frames[frame].buckets.size()) {
+    r.reason = "no such bucket";
+    return r;
+  }
+  if (auto w = workers_.find(worker_id); w != workers_.end()) w->second.last_seen = now_();
+  auto& fr = j->frames[frame];
+  auto& b = fr.buckets[bucket];
+  if (b.state == BucketState::Done) {
+    if (b.tile_digest != digest) {
+      spdlog::error("job {} frame {} bucket {}: worker {} sent a tile with digest {} but {} is stored; "
+                    "marking the worker suspect", job_id, fr.spec.number, bucket, worker_id, digest,
+                    b.tile_digest);
+      if (auto w = workers_.find(worker_id); w != workers_.end()) w->second.suspect = true;
+      r.reason = "duplicate tile differs from the stored one";
+    } else {
+      r.reason = "duplicate tile (identical)";
+    }
+    return r;
+  }
+  // A stale lease is fine while the bucket is still open: first valid tile wins.
+  auto lit = leases_.find(lease_id);
+  b.state = BucketState::Done;
+  b.tile_digest = digest;
+  b.lease_id.clear();
+  ++fr.done;
+  j->grids_shaded_again += grids_again;
+  if (lit != leases_.end()) {
+    auto& lb = lit->second.buckets;
+    lb.erase(std::remove(lb.begin(), lb.end(), bucket), lb.end());
+    if (lb.empty()) leases_.erase(lit);
+  }
+  if (store_) store_->set_bucket_done(job_id, frame, bucket, digest);
+  r.accepted = true;
+  r.frame_complete = fr.done == (int)fr.buckets.size();
+  touch_locked();
+  return r;
+}
+
+void JobManager::fail(const std::string& worker_id, const std::string& lease_id, const std::string& job_id,
+                      int frame, const std::vector<int>& buckets, bool scene_error,
+                      const std::string& message) {
+  std::lock_guard lock(mu_);
+  JobRec* j = find_locked(job_id);
+  if (!j || job_finished(j->state)) return;
+  if (scene_error) {
+    fail_job_locked(*j, message);
+    return;
+  }
+  spdlog::warn("worker {} failed {} buckets of job {}: {}", worker_id, buckets.size(), job_id, message);
+  j->worker_failures[worker_id] += static_cast<int>(buckets.size());
+  auto it = leases_.find(lease_id);
+  if (it == leases_.end()) return;
+  LeaseRec part = it->second;
+  part.buckets = buckets;
+  release_lease_locked(part, true);
+  auto& lb = it->second.buckets;
+  for (int k : buckets) lb.erase(std::remove(lb.begin(), lb.end(), k), lb.end());
+  if (lb.empty()) leases_.erase(it);
+  touch_locked();
+}
+
+void JobManager::fail_job_locked(JobRec& j, const std::string& error) {
+  if (job_finished(j.state)) return;
+  j.state = JobState::Failed;
+  j.error = error;
+  j.finished = now_();
+  for (auto it = leases_.begin(); it != leases_.end();)
+    it = it->second.job == j.id ? leases_.erase(it) : std::next(it);
+  if (store_) store_->update_job(j);
+  spdlog::error("job {} failed: {}", j.id, error);
+  touch_locked();
+}
+
+void JobManager::finish_if_done_locked(JobRec& j) {
+  if (job_finished(j.state)) return;
+  for (const auto& f : j.frames)
+    if (!f.written) return;
+  j.state = JobState::Done;
+  j.finished = now_();
+  if (store_) store_->update_job(j);
+  touch_locked();
+}
+
+void JobManager::frame_written(const std::string& job_id, int frame, const std::vector<std::string>& outputs) {
+  std::lock_guard lock(mu_);
+  JobRec* j = find_locked(job_id);
+  if (!j || frame < 0 || frame >= (int)j->frames.size()) return;
+  j->frames[frame].written = true;
+  j->frames[frame].outputs = outputs;
+  if (store_) store_->set_frame_written(job_id, frame, outputs);
+  finish_if_done_locked(*j);
+  touch_locked();
+}
+
+int JobManager::expire() {
+  std::lock_guard lock(mu_);
+  const double t = now_();
+  int expired = 0;
+  for (auto it = leases_.begin(); it != leases_.end();) {
+    if (it->second.deadline < t) {
+      spdlog::warn("lease {} of worker {} expired; {} buckets go back to the queue", it->first,
+                   it->second.worker, it->second.buckets.size());
+      LeaseRec l = it->second;
+      it = leases_.erase(it);
+      release_lease_locked(l, true);
+      ++expired;
+    } else {
+      ++it;
+    }
+  }
+  for (auto it = workers_.begin(); it != workers_.end();)
+    it = (t - it->second.last_seen > cfg_.worker_timeout_seconds) ? workers_.erase(it) : std::next(it);
+  if (expired) touch_locked();
+  return expired;
+}
+
+std::vector<std::pair<std::string, int>> JobManager::frames_to_write() const {
+  std::lock_guard lock(mu_);
+  std::vector<std::pair<std::string, int>> out;
+  for (const auto& j : jobs_) {
+    if (job_finished(j.state)) continue;
+    for (size_t f = 0; f < j.frames.size(); ++f)
+      if (!j.frames[f].written && j.frames[f].done == (int)j.frames[f].buckets.size())
+        out.push_back({j.id, static_cast<int>(f)});
+  }
+  return out;
+}
+
+unsigned long long JobManager::generation() const {
+  std::lock_guard lock(mu_);
+  return generation_;
+}
+
+size_t JobManager::live_workers() const {
+  std::lock_guard lock(mu_);
+  return workers_.size();
+}
+
+bool JobManager::worker_suspect(const std::string& worker_id) const {
+  std::lock_guard lock(mu_);
+  auto it = workers_.find(worker_id);
+  return it != workers_.end() && it->second.suspect;
+}
+
+}  // namespace reyes

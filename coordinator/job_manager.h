@@ -1,0 +1,91 @@
+#pragma once
+// The coordinator's pure logic: jobs, bucket states, leases, workers and the scheduling
+// policy. Thread-safe (one mutex); no I/O except through the JobStore it is given, so it
+// can be tested with an injected clock.
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coordinator/job_store.h"
+#include "coordinator/job_types.h"
+
+namespace reyes {
+
+struct SchedulerConfig {
+  double lease_seconds = 10.0;        // a lease expires without heartbeats after this
+  double worker_timeout_seconds = 15.0;  // a silent worker is forgotten after this
+  int max_attempts = 4;               // tries of one bucket before the job fails
+  int max_worker_failures = 3;        // failures of one worker on one job before it is kept off
+  int max_buckets_per_lease = 8;
+};
+
+struct CompleteResult {
+  bool accepted = false;
+  std::string reason;
+  bool frame_complete = false;  // this tile finished its frame
+};
+
+class JobManager {
+ public:
+  using Clock = std::function<double()>;
+  JobManager(SchedulerConfig cfg, JobStore* store, Clock clock, std::string version);
+
+  // Jobs. `frames` come from analysing the scene; `error` non-empty fails the job at once.
+  std::string submit(const std::string& name, int priority, const Manifest& manifest,
+                     int bucket_size, std::vector<FrameSpec> frames, const std::string& error);
+  // Re-creates a stored job after a restart (frames from analysing its scene again).
+  void restore(const JobStore::StoredJob& stored, std::vector<FrameSpec> frames, const std::string& error);
+  bool cancel(const std::string& job_id);
+  std::optional<JobRec> job(const std::string& job_id) const;
+  std::vector<JobRec> jobs() const;
+  int workers_busy(const std::string& job_id) const;
+
+  // Workers.
+  std::string register_worker(const std::string& name, const std::string& version, int cores,
+                              std::string* error);
+  std::optional<LeaseGrant> lease(const std::string& worker_id, int max_buckets, bool* unknown_worker);
+  std::vector<std::string> heartbeat(const std::string& worker_id,
+                                     const std::vector<std::string>& lease_ids, bool* unknown_worker);
+  // The tile must already be durable (its file written) when this is called.
+  CompleteResult complete(const std::string& worker_id, const std::string& lease_id,
+                          const std::string& job_id, int frame, int bucket,
+                          const std::string& tile_digest, long long grids_again);
+  void fail(const std::string& worker_id, const std::string& lease_id, const std::string& job_id,
+            int frame, const std::vector<int>& buckets, bool scene_error, const std::string& message);
+  void frame_written(const std::string& job_id, int frame, const std::vector<std::string>& outputs);
+
+  // Expires leases and forgets silent workers; returns the number of leases expired.
+  int expire();
+  // Frames whose buckets are all done but whose displays are not written yet.
+  std::vector<std::pair<std::string, int>> frames_to_write() const;
+  // Bumped on every change, for watchers.
+  unsigned long long generation() const;
+  size_t live_workers() const;
+  bool worker_suspect(const std::string& worker_id) const;
+
+ private:
+  void release_lease_locked(const LeaseRec& lease, bool count_attempt);
+  void fail_job_locked(JobRec& job, const std::string& error);
+  void finish_if_done_locked(JobRec& job);
+  JobRec* find_locked(const std::string& id);
+  void touch_locked() { ++generation_; }
+
+  SchedulerConfig cfg_;
+  JobStore* store_;
+  Clock now_;
+  std::string version_;
+  mutable std::mutex mu_;
+  std::vector<JobRec> jobs_;
+  std::map<std::string, LeaseRec> leases_;
+  std::map<std::string, WorkerRec> workers_;
+  long long next_seq_ = 1;
+  unsigned long long next_id_ = 1;
+  unsigned long long generation_ = 0;
+};
+
+// A bucket grid over an image: row order, each at most bw x bh.
+std::vector<PixelRect> bucket_grid(const PixelRect& image, int bw, int bh);
+
+}  // namespace reyes

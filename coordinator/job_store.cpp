@@ -1,0 +1,177 @@
+#include "coordinator/job_store.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace reyes {
+
+namespace {
+
+struct Stmt {
+  sqlite3_stmt* s = nullptr;
+  Stmt(sqlite3* db, const char* sql) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s, nullptr) != SQLITE_OK)
+      throw std::runtime_error(std::string("sqlite prepare: ") + sqlite3_errmsg(db));
+  }
+  ~Stmt() { sqlite3_finalize(s); }
+  Stmt& bind(int i, const std::string& v) {
+    sqlite3_bind_text(s, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Stmt& bind(int i, long long v) {
+    sqlite3_bind_int64(s, i, v);
+    return *this;
+  }
+  Stmt& bind(int i, double v) {
+    sqlite3_bind_double(s, i, v);
+    return *this;
+  }
+  void run(sqlite3* db) {
+    int rc = sqlite3_step(s);
+    if (rc != SQLITE_DONE && rc != SQLITE_ROW)
+      throw std::runtime_error(std::string("sqlite step: ") + sqlite3_errmsg(db));
+    sqlite3_reset(s);
+    sqlite3_clear_bindings(s);
+  }
+  std::string text(int c) {
+    auto p = sqlite3_column_text(s, c);
+    return p ? reinterpret_cast<const char*>(p) : "";
+  }
+};
+
+std::string join_lines(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += s + "\n";
+  return out;
+}
+std::vector<std::string> split_lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  for (std::string l; std::getline(in, l);)
+    if (!l.empty()) out.push_back(l);
+  return out;
+}
+
+}  // namespace
+
+JobStore::JobStore(const std::filesystem::path& db_path) {
+  std::filesystem::create_directories(db_path.parent_path());
+  if (sqlite3_open(db_path.c_str(), &db_) != SQLITE_OK)
+    throw std::runtime_error("cannot open " + db_path.string() + ": " + sqlite3_errmsg(db_));
+  sqlite3_busy_timeout(db_, 5000);
+  exec("PRAGMA journal_mode=WAL");
+  exec("PRAGMA synchronous=FULL");
+  exec("CREATE TABLE IF NOT EXISTS jobs (id TEXT PRIMARY KEY, name TEXT, priority INTEGER, "
+       "seq INTEGER, state INTEGER, error TEXT, manifest TEXT, bucket_size INTEGER, started REAL, "
+       "finished REAL)");
+  exec("CREATE TABLE IF NOT EXISTS buckets (job TEXT, frame INTEGER, bucket INTEGER, state INTEGER, "
+       "attempts INTEGER, digest TEXT, PRIMARY KEY (job, frame, bucket))");
+  exec("CREATE TABLE IF NOT EXISTS frames (job TEXT, frame INTEGER, outputs TEXT, "
+       "PRIMARY KEY (job, frame))");
+}
+
+JobStore::~JobStore() { sqlite3_close(db_); }
+
+void JobStore::exec(const std::string& sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string m = err ? err : "?";
+    sqlite3_free(err);
+    throw std::runtime_error("sqlite: " + m + " in " + sql);
+  }
+}
+
+void JobStore::insert_job(const JobRec& j) {
+  std::lock_guard lock(mu_);
+  exec("BEGIN");
+  try {
+    Stmt s(db_, "INSERT OR REPLACE INTO jobs VALUES (?,?,?,?,?,?,?,?,?,?)");
+    s.bind(1, j.id).bind(2, j.name).bind(3, (long long)j.priority).bind(4, j.seq)
+        .bind(5, (long long)j.state).bind(6, j.error).bind(7, j.manifest.serialize())
+        .bind(8, (long long)j.bucket_size).bind(9, j.started).bind(10, j.finished);
+    s.run(db_);
+    Stmt b(db_, "INSERT OR REPLACE INTO buckets VALUES (?,?,?,0,0,'')");
+    for (size_t f = 0; f < j.frames.size(); ++f)
+      for (size_t k = 0; k < j.frames[f].buckets.size(); ++k) {
+        b.bind(1, j.id).bind(2, (long long)f).bind(3, (long long)k);
+        b.run(db_);
+      }
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+void JobStore::update_job(const JobRec& j) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "UPDATE jobs SET state=?, error=?, started=?, finished=? WHERE id=?");
+  s.bind(1, (long long)j.state).bind(2, j.error).bind(3, j.started).bind(4, j.finished).bind(5, j.id);
+  s.run(db_);
+}
+
+void JobStore::set_bucket_done(const std::string& job, int frame, int bucket, const std::string& digest) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "UPDATE buckets SET state=2, digest=? WHERE job=? AND frame=? AND bucket=?");
+  s.bind(1, digest).bind(2, job).bind(3, (long long)frame).bind(4, (long long)bucket);
+  s.run(db_);
+}
+
+void JobStore::set_bucket_attempts(const std::string& job, int frame, int bucket, int attempts) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "UPDATE buckets SET attempts=? WHERE job=? AND frame=? AND bucket=?");
+  s.bind(1, (long long)attempts).bind(2, job).bind(3, (long long)frame).bind(4, (long long)bucket);
+  s.run(db_);
+}
+
+void JobStore::set_frame_written(const std::string& job, int frame, const std::vector<std::string>& outputs) {
+  std::lock_guard lock(mu_);
+  Stmt s(db_, "INSERT OR REPLACE INTO frames VALUES (?,?,?)");
+  s.bind(1, job).bind(2, (long long)frame).bind(3, join_lines(outputs));
+  s.run(db_);
+}
+
+std::vector<JobStore::StoredJob> JobStore::load_all() {
+  std::lock_guard lock(mu_);
+  std::vector<StoredJob> out;
+  std::map<std::string, size_t> index;
+  {
+    Stmt s(db_, "SELECT id, name, priority, seq, state, error, manifest, bucket_size, started, finished "
+                "FROM jobs ORDER BY seq");
+    while (sqlite3_step(s.s) == SQLITE_ROW) {
+      StoredJob sj;
+      sj.job.id = s.text(0);
+      sj.job.name = s.text(1);
+      sj.job.priority = sqlite3_column_int(s.s, 2);
+      sj.job.seq = sqlite3_column_int64(s.s, 3);
+      sj.job.state = static_cast<JobState>(sqlite3_column_int(s.s, 4));
+      sj.job.error = s.text(5);
+      Manifest::parse(s.text(6), sj.job.manifest, nullptr);
+      sj.job.bucket_size = sqlite3_column_int(s.s, 7);
+      sj.job.started = sqlite3_column_double(s.s, 8);
+      sj.job.finished = sqlite3_column_double(s.s, 9);
+      index[sj.job.id] = out.size();
+      out.push_back(std::move(sj));
+    }
+  }
+  {
+    Stmt s(db_, "SELECT job, frame, bucket, state, attempts, digest FROM buckets");
+    while (sqlite3_step(s.s) == SQLITE_ROW) {
+      auto it = index.find(s.text(0));
+      if (it == index.end()) continue;
+      out[it->second].buckets.push_back({sqlite3_column_int(s.s, 1), sqlite3_column_int(s.s, 2),
+                                         sqlite3_column_int(s.s, 3), sqlite3_column_int(s.s, 4), s.text(5)});
+    }
+  }
+  {
+    Stmt s(db_, "SELECT job, frame, outputs FROM frames");
+    while (sqlite3_step(s.s) == SQLITE_ROW) {
+      auto it = index.find(s.text(0));
+      if (it == index.end()) continue;
+      out[it->second].written_frames.push_back({sqlite3_column_int(s.s, 1), split_lines(s.text(2))});
+    }
+  }
+  return out;
+}
+
+}  // namespace reyes

@@ -1,0 +1,87 @@
+#pragma once
+// The coordinator's model of jobs, frames, buckets, leases and workers: plain structs, no
+// gRPC or SQLite types.
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "common/bundle/manifest.h"
+#include "common/core/box.h"
+#include "common/scene/options.h"
+
+namespace reyes {
+
+enum class JobState { Queued = 1, Running = 2, Done = 3, Failed = 4, Cancelled = 5 };
+enum class BucketState { Pending = 0, Leased = 1, Done = 2 };
+
+inline bool job_finished(JobState s) {
+  return s == JobState::Done || s == JobState::Failed || s == JobState::Cancelled;
+}
+const char* job_state_name(JobState s);
+
+struct BucketRec {
+  PixelRect rect;
+  BucketState state = BucketState::Pending;
+  int attempts = 0;
+  std::string lease_id;
+  std::string tile_digest;
+  std::set<std::string> tried_by;  // workers that held it and did not finish it
+};
+
+// What the coordinator learns from the scene at submission, per frame.
+struct FrameSpec {
+  int number = 0;
+  PixelRect image;
+  int bucket_w = 16, bucket_h = 16;
+  Options options;  // displays, exposure and quantize for writing the frame
+};
+
+struct FrameRec {
+  FrameSpec spec;
+  std::vector<BucketRec> buckets;
+  int done = 0;
+  bool written = false;
+  std::vector<std::string> outputs;  // output names in Display order
+};
+
+struct JobRec {
+  std::string id, name;
+  int priority = 0;
+  long long seq = 0;  // submission order
+  JobState state = JobState::Queued;
+  std::string error;
+  Manifest manifest;
+  int bucket_size = 0;  // 0: the scene's
+  std::vector<FrameRec> frames;
+  std::map<std::string, int> worker_failures;  // worker id -> failed buckets
+  double started = 0, finished = 0;
+  long long grids_shaded_again = 0;
+};
+
+struct LeaseRec {
+  std::string id, worker, job;
+  int frame = 0;
+  std::vector<int> buckets;
+  double deadline = 0;
+};
+
+struct WorkerRec {
+  std::string id, name;
+  int cores = 1;
+  double last_seen = 0;
+  bool suspect = false;
+};
+
+// A lease handed to a worker.
+struct LeaseGrant {
+  std::string lease_id, job_id;
+  int frame = 0;
+  Manifest manifest;
+  int bucket_size = 0;
+  std::vector<std::pair<int, PixelRect>> buckets;
+  double deadline = 0;
+};
+
+}  // namespace reyes

@@ -1,0 +1,21 @@
+#pragma once
+// Reads a submitted bundle's scene once at the coordinator to learn its frames (image
+// size, buckets, displays). A scene error found here fails the job at once.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "common/bundle/blob_store.h"
+#include "coordinator/job_types.h"
+
+namespace reyes {
+
+struct SceneAnalysis {
+  std::vector<FrameSpec> frames;
+  std::string error;  // all scene errors, one per line; empty on success
+};
+
+SceneAnalysis analyze_bundle(const Manifest& manifest, const BlobStore& blobs,
+                             const std::filesystem::path& work_dir);
+
+}  // namespace reyes

@@ -1,0 +1,57 @@
+#include "worker/scene_cache.h"
+
+#include "common/bundle/bundle_packer.h"
+#include "common/rib/scene_loader.h"
+
+namespace reyes {
+
+SceneCache::SceneCache(std::filesystem::path dir, long long max_blob_bytes, size_t max_jobs)
+    : dir_(std::move(dir)), blobs_(dir_ / "blobs", max_blob_bytes), max_jobs_(max_jobs) {}
+
+std::shared_ptr<const JobScenes> SceneCache::get(const std::string& job_id, const Manifest& manifest,
+                                                 const FetchBlobs& fetch, std::string* error,
+                                                 bool* scene_error) {
+  std::lock_guard lock(mu_);
+  *scene_error = false;
+  for (auto it = recent_.begin(); it != recent_.end(); ++it)
+    if ((*it)->job_id == job_id) {
+      auto hit = *it;
+      recent_.erase(it);
+      recent_.push_front(hit);
+      return hit;
+    }
+  std::string bad = validate_manifest(manifest, 1LL << 40, 1000000);
+  if (!bad.empty()) {
+    *error = bad;
+    *scene_error = true;
+    return nullptr;
+  }
+  std::vector<std::string> missing;
+  for (const auto& f : manifest.files)
+    if (!blobs_.has(f.digest)) missing.push_back(f.digest);
+  if (!missing.empty() && !fetch(missing, blobs_, error)) return nullptr;
+  std::filesystem::path job_dir = dir_ / "jobs" / job_id;
+  std::error_code ec;
+  std::filesystem::remove_all(job_dir, ec);
+  if (!materialize_bundle(manifest, blobs_, job_dir, error)) return nullptr;
+  auto js = std::make_shared<JobScenes>();
+  js->job_id = job_id;
+  Diagnostics diag;
+  diag.set_quiet(true);
+  js->built = load_rib_file(job_dir / manifest.scene, diag);
+  ++parses_;
+  if (!js->built.ok()) {
+    *error = js->built.errors.empty() ? "scene error" : js->built.errors[0];
+    *scene_error = true;
+    return nullptr;
+  }
+  for (const auto& f : js->built.frames) js->setups.push_back(std::make_unique<FrameSetup>(*f));
+  recent_.push_front(js);
+  while (recent_.size() > max_jobs_) {
+    std::filesystem::remove_all(dir_ / "jobs" / recent_.back()->job_id, ec);
+    recent_.pop_back();
+  }
+  return js;
+}
+
+}  // namespace reyes

@@ -1,0 +1,44 @@
+#pragma once
+// A worker's bundle and scene cache: blobs in a size-bounded content-addressed store kept
+// across jobs, each job's bundle materialized once, and its scene parsed once (all frames).
+#include <filesystem>
+#include <functional>
+#include <list>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "common/bundle/blob_store.h"
+#include "common/bundle/manifest.h"
+#include "common/reyes/frame_setup.h"
+#include "common/rib/scene_builder.h"
+
+namespace reyes {
+
+struct JobScenes {
+  std::string job_id;
+  BuildResult built;
+  std::vector<std::unique_ptr<FrameSetup>> setups;  // one per frame, made once
+};
+
+class SceneCache {
+ public:
+  // Fetches the listed blobs into the store; false with an error message on failure.
+  using FetchBlobs = std::function<bool(const std::vector<std::string>&, BlobStore&, std::string*)>;
+
+  SceneCache(std::filesystem::path dir, long long max_blob_bytes, size_t max_jobs = 4);
+  // `scene_error` tells a scene error (fails the job) from a local failure (retry elsewhere).
+  std::shared_ptr<const JobScenes> get(const std::string& job_id, const Manifest& manifest,
+                                       const FetchBlobs& fetch, std::string* error, bool* scene_error);
+  long long parses() const { return parses_; }
+
+ private:
+  std::filesystem::path dir_;
+  BlobStore blobs_;
+  size_t max_jobs_;
+  std::mutex mu_;
+  std::list<std::shared_ptr<const JobScenes>> recent_;  // most recent first
+  long long parses_ = 0;
+};
+
+}  // namespace reyes

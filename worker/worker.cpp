@@ -1,0 +1,270 @@
+#include "worker/worker.h"
+
+#include <grpcpp/grpcpp.h>
+#include <spdlog/spdlog.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "common/core/sha256.h"
+#include "common/image/tile_codec.h"
+#include "common/reyes/bucket_renderer.h"
+#include "common/reyes/grid_cache.h"
+#include "reyes/v1/farm.grpc.pb.h"
+
+namespace reyes {
+
+namespace {
+
+Manifest manifest_from(const v1::Manifest& m) {
+  Manifest out;
+  out.scene = m.scene();
+  for (const auto& f : m.files()) out.files.push_back({f.path(), f.digest(), f.size()});
+  return out;
+}
+
+void sleep_for(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
+
+}  // namespace
+
+struct Worker::Impl {
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<v1::Workers::Stub> stub;
+  std::unique_ptr<SceneCache> scenes;
+  std::mutex mu;
+  std::string worker_id;
+  std::set<std::string> active_leases, cancelled_leases;
+  int heartbeat_ms = 1000;
+  // Grids shared between the buckets of a frame this worker renders.
+  std::string cache_frame;
+  std::shared_ptr<GridCache> grids;
+};
+
+Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::move(cfg)) {
+  if (cfg_.threads <= 0) cfg_.threads = static_cast<int>(std::thread::hardware_concurrency());
+  if (cfg_.name.empty()) {
+    char host[256] = {0};
+    gethostname(host, sizeof host - 1);
+    cfg_.name = std::string(host) + ":" + std::to_string(getpid());
+  }
+  if (cfg_.cache_dir.empty())
+    cfg_.cache_dir = std::filesystem::temp_directory_path() / ("reyes-worker-" + std::to_string(getpid()));
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(cfg_.max_message_bytes);
+  args.SetMaxSendMessageSize(cfg_.max_message_bytes);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
+  impl_->channel = grpc::CreateCustomChannel(cfg_.coordinator, grpc::InsecureChannelCredentials(), args);
+  impl_->stub = v1::Workers::NewStub(impl_->channel);
+  impl_->scenes = std::make_unique<SceneCache>(cfg_.cache_dir, cfg_.cache_bytes);
+}
+
+Worker::~Worker() = default;
+
+int Worker::run() {
+  Impl& im = *impl_;
+  double backoff = 0.1;
+  auto deadline = [](double s) {
+    return std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<int>(s * 1000));
+  };
+  std::atomic<bool> hb_stop{false};
+  std::thread heartbeat([&] {
+    while (!hb_stop) {
+      std::vector<std::string> ids;
+      std::string wid;
+      {
+        std::lock_guard lock(im.mu);
+        ids.assign(im.active_leases.begin(), im.active_leases.end());
+        wid = im.worker_id;
+      }
+      if (!wid.empty()) {
+        v1::HeartbeatRequest req;
+        req.set_worker_id(wid);
+        for (const auto& id : ids) req.add_lease_ids(id);
+        v1::HeartbeatResponse resp;
+        grpc::ClientContext ctx;
+        ctx.set_deadline(deadline(2.0));
+        if (im.stub->Heartbeat(&ctx, req, &resp).ok()) {
+          std::lock_guard lock(im.mu);
+          for (const auto& c : resp.cancelled_leases()) im.cancelled_leases.insert(c);
+          if (resp.unknown_worker() && im.worker_id == wid) im.worker_id.clear();
+        }
+      }
+      for (int i = 0; i < im.heartbeat_ms / 50 && !hb_stop; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  });
+  auto stop_heartbeat = [&] {
+    hb_stop = true;
+    heartbeat.join();
+  };
+
+  tbb::task_arena arena(cfg_.threads);
+  while (!stop_) {
+    std::string wid;
+    {
+      std::lock_guard lock(im.mu);
+      wid = im.worker_id;
+    }
+    if (wid.empty()) {
+      v1::RegisterWorkerRequest req;
+      req.set_name(cfg_.name);
+      req.set_version(cfg_.version);
+      req.set_cores(cfg_.threads);
+      v1::RegisterWorkerResponse resp;
+      grpc::ClientContext ctx;
+      ctx.set_deadline(deadline(5.0));
+      grpc::Status st = im.stub->RegisterWorker(&ctx, req, &resp);
+      if (st.error_code() == grpc::StatusCode::FAILED_PRECONDITION) {
+        spdlog::error("coordinator refused this worker: {}", st.error_message());
+        stop_heartbeat();
+        return 3;
+      }
+      if (!st.ok()) {
+        spdlog::warn("cannot reach coordinator {} ({}); retrying in {:.1f}s", cfg_.coordinator,
+                     st.error_message(), backoff);
+        sleep_for(backoff);
+        backoff = std::min(backoff * 2, cfg_.max_backoff_seconds);
+        continue;
+      }
+      backoff = 0.1;
+      std::lock_guard lock(im.mu);
+      im.worker_id = resp.worker_id();
+      im.heartbeat_ms = std::clamp(resp.heartbeat_ms(), 50, 10000);
+      spdlog::info("registered as {} with {} threads", im.worker_id, cfg_.threads);
+      continue;
+    }
+    v1::LeaseRequest lreq;
+    lreq.set_worker_id(wid);
+    lreq.set_max_buckets(std::max(2, cfg_.threads * 2));
+    v1::LeaseResponse lresp;
+    grpc::ClientContext lctx;
+    lctx.set_deadline(deadline(10.0));
+    grpc::Status st = im.stub->LeaseBuckets(&lctx, lreq, &lresp);
+    if (st.error_code() == grpc::StatusCode::NOT_FOUND) {
+      std::lock_guard lock(im.mu);
+      im.worker_id.clear();
+      continue;
+    }
+    if (!st.ok()) {
+      spdlog::warn("lease request failed ({}); retrying in {:.1f}s", st.error_message(), backoff);
+      sleep_for(backoff);
+      backoff = std::min(backoff * 2, cfg_.max_backoff_seconds);
+      continue;
+    }
+    backoff = 0.1;
+    if (lresp.leases_size() == 0) {
+      sleep_for(std::clamp(lresp.retry_after_ms(), 10, 2000) / 1000.0);
+      continue;
+    }
+    for (const auto& lease : lresp.leases()) {
+      {
+        std::lock_guard lock(im.mu);
+        im.active_leases.insert(lease.lease_id());
+      }
+      ++stats_.leases;
+      Manifest manifest = manifest_from(lease.manifest());
+      auto fetch = [&](const std::vector<std::string>& digests, BlobStore& store, std::string* err) {
+        v1::GetBlobsRequest req;
+        for (const auto& d : digests) req.add_digests(d);
+        grpc::ClientContext ctx;
+        ctx.set_deadline(deadline(300.0));
+        auto reader = im.stub->GetBlobs(&ctx, req);
+        v1::BlobChunk c;
+        std::string digest, data;
+        while (reader->Read(&c)) {
+          if (!c.digest().empty()) digest = c.digest(), data.clear();
+          data += c.data();
+          if (c.last() && !store.put(digest, data, err)) return false;  // verified against its digest
+        }
+        grpc::Status s = reader->Finish();
+        if (!s.ok()) *err = "cannot fetch blobs: " + s.error_message();
+        return s.ok();
+      };
+      std::string err;
+      bool scene_error = false;
+      auto scenes = im.scenes->get(lease.job_id(), manifest, fetch, &err, &scene_error);
+      auto fail_all = [&](const std::string& message, bool scene) {
+        v1::FailBucketRequest req;
+        req.set_worker_id(wid);
+        req.set_lease_id(lease.lease_id());
+        req.set_job_id(lease.job_id());
+        req.set_frame(lease.frame());
+        for (const auto& b : lease.buckets()) req.add_buckets(b.index());
+        req.set_kind(scene ? v1::FAILURE_SCENE : v1::FAILURE_WORKER);
+        req.set_message(message);
+        v1::FailBucketResponse resp;
+        grpc::ClientContext ctx;
+        ctx.set_deadline(deadline(10.0));
+        im.stub->FailBucket(&ctx, req, &resp);
+      };
+      if (!scenes || lease.frame() < 0 || lease.frame() >= (int)scenes->built.frames.size()) {
+        fail_all(scenes ? "frame index out of range" : err, scenes ? true : scene_error);
+      } else {
+        const Scene& scene = *scenes->built.frames[lease.frame()];
+        const FrameSetup& setup = *scenes->setups[lease.frame()];
+        std::string frame_key = lease.job_id() + "/" + std::to_string(lease.frame());
+        std::shared_ptr<GridCache> grids;
+        {
+          std::lock_guard lock(im.mu);
+          if (im.cache_frame != frame_key) {
+            im.cache_frame = frame_key;
+            im.grids = std::make_shared<GridCache>(256u << 20);
+          }
+          grids = im.grids;
+        }
+        std::atomic<bool> scene_failed{false};
+        std::string scene_msg;
+        std::mutex msg_mu;
+        const uint64_t again_before = grids->shaded_again();
+        arena.execute([&] {
+          tbb::parallel_for(0, lease.buckets_size(), [&](int i) {
+            {
+              std::lock_guard lock(im.mu);
+              if (im.cancelled_leases.count(lease.lease_id()) || scene_failed) return;
+            }
+            const auto& b = lease.buckets(i);
+            PixelRect rect{b.x0(), b.y0(), b.x1(), b.y1()};
+            BucketContext ctx;
+            ctx.grids = grids.get();
+            Tile tile;
+            try {
+              tile = render_bucket(scene, setup, rect, ctx);
+            } catch (const std::exception& e) {
+              std::lock_guard lock(msg_mu);
+              scene_failed = true;
+              scene_msg = e.what();
+              return;
+            }
+            v1::CompleteBucketRequest req;
+            req.set_worker_id(wid);
+            req.set_lease_id(lease.lease_id());
+            req.set_job_id(lease.job_id());
+            req.set_frame(lease.frame());
+            req.set_bucket(b.index());
+            req.set_tile(encode_tile(tile));
+            req.set_tile_digest(sha256_hex(req.tile()));
+            v1::CompleteBucketResponse resp;
+            grpc::ClientContext cctx;
+            cctx.set_deadline(deadline(30.0));
+            grpc::Status cs = im.stub->CompleteBucket(&cctx, req, &resp);
+            if (!cs.ok()) spdlog::warn("bucket {} not delivered: {}", b.index(), cs.error_message());
+            ++stats_.buckets;
+          });
+        });
+        if (scene_failed) fail_all(scene_msg, true);
+        const long long again = static_cast<long long>(grids->shaded_again() - again_before);
+        stats_.grids_shaded_again += again;
+      }
+      std::lock_guard lock(im.mu);
+      im.active_leases.erase(lease.lease_id());
+      im.cancelled_leases.erase(lease.lease_id());
+    }
+  }
+  stop_heartbeat();
+  return 0;
+}
+
+}  // namespace reyes

@@ -1,0 +1,48 @@
+#pragma once
+// The worker daemon: registers with the coordinator, leases buckets, fetches the bundle
+// blobs it lacks, renders its buckets in parallel and returns tiles. Reconnects with
+// backoff when the coordinator goes away; stop() finishes the lease in hand and returns.
+#include <atomic>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+
+#include "worker/scene_cache.h"
+
+namespace reyes {
+
+struct WorkerConfig {
+  std::string coordinator = "127.0.0.1:7070";
+  std::string name;
+  int threads = 0;  // 0: all cores
+  std::string version = REYES_VERSION;
+  std::filesystem::path cache_dir;
+  long long cache_bytes = 2LL << 30;
+  int max_message_bytes = 64 << 20;
+  double max_backoff_seconds = 5.0;
+};
+
+struct WorkerStats {
+  std::atomic<long long> buckets{0}, leases{0}, grids_shaded_again{0};
+};
+
+class Worker {
+ public:
+  explicit Worker(WorkerConfig cfg);
+  ~Worker();
+  // Runs until stop(); returns 0, or 3 when the coordinator refuses this worker's version.
+  int run();
+  void stop() { stop_ = true; }
+  const WorkerStats& stats() const { return stats_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  WorkerConfig cfg_;
+  std::atomic<bool> stop_{false};
+  WorkerStats stats_;
+};
+
+}  // namespace reyes
