@@ -1,5 +1,5 @@
-add_library(reyes_cli_lib STATIC render_command.cpp progress_bar.cpp)
-target_link_libraries(reyes_cli_lib PUBLIC reyes_core)
+add_library(reyes_cli_lib STATIC render_command.cpp progress_bar.cpp farm_client.cpp farm_commands.cpp)
+target_link_libraries(reyes_cli_lib PUBLIC reyes_core reyes_coordinator_lib reyes_worker_lib reyes_proto)
 
 add_executable(reyes main.cpp)
 target_link_libraries(reyes PRIVATE reyes_cli_lib CLI11::CLI11)

@@ -2,23 +2,61 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
+
+#include "cli/farm_commands.h"
 #include "cli/render_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"reyes: a RenderMan-style REYES renderer and render farm client"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("reyes ") + REYES_VERSION);
+  const char* env = std::getenv("REYES_COORDINATOR");
+  std::string default_coord = env ? env : "127.0.0.1:7070";
+  bool quiet = false;
 
   reyes::RenderCommandOptions render;
   int bucket = 0;
-  auto* cmd = app.add_subcommand("render", "render a RIB scene on this machine");
+  std::string render_coord;
+  bool local = false;
+  auto* cmd = app.add_subcommand("render", "render a RIB scene (embedded farm, or --coordinator)");
   cmd->add_option("scene", render.scene, "RIB file (.rib or .rib.gz)")->required();
   cmd->add_option("-o,--output", render.output, "write the first display to FILE (format by extension)");
   cmd->add_option("--threads", render.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
   cmd->add_option("--bucket-size", bucket, "bucket size in pixels (overrides the scene)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--coordinator", render_coord, "render on this farm instead of the embedded one");
+  cmd->add_flag("--local", local, "render in this process without the farm layer");
   cmd->add_flag("--stats", render.stats, "print render statistics");
-  bool quiet = false;
   cmd->add_flag("-q,--quiet", quiet, "no progress bar and no warnings");
+
+  reyes::SubmitOptions submit;
+  submit.coordinator = default_coord;
+  auto* sub = app.add_subcommand("submit", "submit a scene to a coordinator");
+  sub->add_option("scene", submit.scene, "RIB file")->required();
+  sub->add_option("--coordinator", submit.coordinator, "coordinator address (env REYES_COORDINATOR)");
+  sub->add_flag("--wait", submit.wait, "wait for the job, show progress and fetch its images");
+  sub->add_option("-o,--output", submit.output, "with --wait: write the first display to FILE");
+  sub->add_option("--priority", submit.priority, "higher runs first");
+  sub->add_option("--bucket-size", submit.bucket_size, "bucket size in pixels")->check(CLI::Range(0, 4096));
+  sub->add_flag("-q,--quiet", quiet, "no progress bar");
+
+  std::string coord = default_coord, job, out;
+  bool json = false, wait = false;
+  auto* watch = app.add_subcommand("watch", "show a job's progress until it finishes");
+  watch->add_option("job", job, "job id")->required();
+  watch->add_option("--coordinator", coord, "coordinator address");
+  auto* status = app.add_subcommand("status", "show one job or all jobs");
+  status->add_option("job", job, "job id");
+  status->add_option("--coordinator", coord, "coordinator address");
+  status->add_flag("--json", json, "machine-readable output");
+  auto* cancel = app.add_subcommand("cancel", "cancel a job");
+  cancel->add_option("job", job, "job id")->required();
+  cancel->add_option("--coordinator", coord, "coordinator address");
+  auto* fetch = app.add_subcommand("fetch", "download a finished job's images");
+  fetch->add_option("job", job, "job id")->required();
+  fetch->add_option("--coordinator", coord, "coordinator address");
+  fetch->add_flag("--wait", wait, "wait until the job finishes");
+  fetch->add_option("-o,--output", out, "write the first display to FILE");
 
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern("%^%l%$: %v");
@@ -26,7 +64,25 @@ int main(int argc, char** argv) {
   if (cmd->parsed()) {
     if (bucket > 0) render.bucket_size = bucket;
     render.progress = !quiet;
-    return reyes::run_render_command(render);
+    if (!render_coord.empty()) {
+      reyes::SubmitOptions so;
+      so.scene = render.scene;
+      so.coordinator = render_coord;
+      so.output = render.output;
+      so.wait = true;
+      so.bucket_size = bucket;
+      so.progress = !quiet;
+      return reyes::run_submit(so);
+    }
+    return local ? reyes::run_render_command(render) : reyes::run_embedded_render(render);
   }
+  if (sub->parsed()) {
+    submit.progress = !quiet;
+    return reyes::run_submit(submit);
+  }
+  if (watch->parsed()) return reyes::run_watch(coord, job, true);
+  if (status->parsed()) return reyes::run_status(coord, job, json);
+  if (cancel->parsed()) return reyes::run_cancel(coord, job);
+  if (fetch->parsed()) return reyes::run_fetch(coord, job, wait, out, true);
   return 2;
 }

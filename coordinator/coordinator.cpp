@@ -26,7 +26,7 @@ Coordinator::~Coordinator() { shutdown(); }
 bool Coordinator::start(std::string* error) {
   try {
     std::filesystem::create_directories(cfg_.data_dir);
-    store_ = std::make_unique<JobStore>(cfg_.data_dir / "coordinator.db");
+    store_ = std::make_unique<JobStore>(cfg_.data_dir / "coordinator.db", cfg_.durable);
   } catch (const std::exception& e) {
     if (error) *error = e.what();
     return false;

@@ -29,6 +29,7 @@ struct CoordinatorConfig {
   size_t max_bundle_files = 100000;
   int max_message_bytes = 64 << 20;
   std::string version = REYES_VERSION;
+  bool durable = true;  // fsync tiles and the database (off only for the embedded farm)
 };
 
 class Coordinator {

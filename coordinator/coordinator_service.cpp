@@ -70,6 +70,8 @@ void to_proto(const JobRec& j, int workers_busy, double now, v1::JobStatus* out)
       fp->add_outputs(o);
       out->add_outputs(o);
     }
+    for (const auto& d : display_paths(f.spec, std::filesystem::path(j.manifest.scene).stem().string()))
+      fp->add_display_paths(d);
   }
 }
 
@@ -123,7 +125,11 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext*, const v1::SubmitJobReque
   std::string key = sha256_hex(m.serialize()).substr(0, 24);
   SceneAnalysis a = analyze_bundle(m, *blobs_, cfg_->data_dir / "scenes" / key);
   std::string name = req->name().empty() ? m.scene : req->name();
-  std::string id = jobs_->submit(name, req->priority(), m, req->bucket_size(), std::move(a.frames), a.error);
+  std::string override_name = std::filesystem::path(req->output_override()).filename().string();
+  if (!req->output_override().empty() && (override_name.empty() || override_name == ".."))
+    return Status(StatusCode::INVALID_ARGUMENT, "bad output name \"" + req->output_override() + "\"");
+  std::string id = jobs_->submit(name, req->priority(), m, req->bucket_size(), std::move(a.frames), a.error,
+                                 override_name);
   spdlog::info("job {} submitted: {}{}", id, name, a.error.empty() ? "" : " (scene error)");
   resp->set_job_id(id);
   return Status::OK;
@@ -138,14 +144,17 @@ Status FarmServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobReq
     unsigned long long gen = jobs_->generation();
     bool heartbeat_due = std::chrono::steady_clock::now() - last_sent > std::chrono::seconds(1);
     if (gen != seen || heartbeat_due) {
-      auto j = jobs_->job(req->job_id());
-      if (!j) return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
       v1::JobStatus st;
-      to_proto(*j, jobs_->workers_busy(j->id), wall_now(), &st);
+      bool finished = false;
+      if (!jobs_->with_job(req->job_id(), [&](const JobRec& j, int busy) {
+            to_proto(j, busy, wall_now(), &st);
+            finished = job_finished(j.state);
+          }))
+        return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
       if (!writer->Write(st)) return Status::OK;
       seen = gen;
       last_sent = std::chrono::steady_clock::now();
-      if (job_finished(j->state)) return Status::OK;
+      if (finished) return Status::OK;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -158,9 +167,8 @@ Status FarmServiceImpl::ListJobs(grpc::ServerContext*, const v1::ListJobsRequest
 }
 
 Status FarmServiceImpl::GetJob(grpc::ServerContext*, const v1::GetJobRequest* req, v1::JobStatus* resp) {
-  auto j = jobs_->job(req->job_id());
-  if (!j) return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
-  to_proto(*j, jobs_->workers_busy(j->id), wall_now(), resp);
+  if (!jobs_->with_job(req->job_id(), [&](const JobRec& j, int busy) { to_proto(j, busy, wall_now(), resp); }))
+    return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
   return Status::OK;
 }
 
@@ -213,7 +221,7 @@ Status WorkersServiceImpl::LeaseBuckets(grpc::ServerContext*, const v1::LeaseReq
   auto g = jobs_->lease(req->worker_id(), req->max_buckets(), &unknown);
   if (unknown) return Status(StatusCode::NOT_FOUND, "unknown worker; register again");
   if (!g) {
-    resp->set_retry_after_ms(200);
+    resp->set_retry_after_ms(100);
     return Status::OK;
   }
   auto* l = resp->add_leases();
@@ -246,12 +254,9 @@ Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext*, const v1::Comple
                                           v1::CompleteBucketResponse* resp) {
   if (sha256_hex(req->tile()) != req->tile_digest())
     return Status(StatusCode::INVALID_ARGUMENT, "tile does not match its digest");
-  auto job = jobs_->job(req->job_id());
-  if (!job) return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
-  if (req->frame() < 0 || req->frame() >= (int)job->frames.size() || req->bucket() < 0 ||
-      req->bucket() >= (int)job->frames[req->frame()].buckets.size())
-    return Status(StatusCode::INVALID_ARGUMENT, "no such bucket");
-  const PixelRect rect = job->frames[req->frame()].buckets[req->bucket()].rect;
+  auto found = jobs_->bucket_rect(req->job_id(), req->frame(), req->bucket());
+  if (!found) return Status(StatusCode::NOT_FOUND, "no such job or bucket");
+  const PixelRect rect = *found;
   std::string err;
   auto tile = decode_tile(req->tile(), size_t(rect.width()) * rect.height(), &err);
   if (!tile) return Status(StatusCode::INVALID_ARGUMENT, "bad tile: " + err);
@@ -259,7 +264,7 @@ Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext*, const v1::Comple
   // Durable before acknowledged.
   auto path = tile_path(cfg_->data_dir, req->job_id(), req->frame(), req->bucket(), req->tile_digest());
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec) && !write_file_durably(path, req->tile()))
+  if (!std::filesystem::exists(path, ec) && !write_file_durably(path, req->tile(), cfg_->durable))
     return Status(StatusCode::INTERNAL, "cannot store tile");
   CompleteResult r = jobs_->complete(req->worker_id(), req->lease_id(), req->job_id(), req->frame(),
                                      req->bucket(), req->tile_digest(), req->grids_shaded_again());

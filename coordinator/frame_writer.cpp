@@ -31,6 +31,12 @@ static std::vector<DisplaySpec> displays_of(const FrameSpec& f, const std::strin
   return d;
 }
 
+std::vector<std::string> display_paths(const FrameSpec& f, const std::string& stem) {
+  std::vector<std::string> out;
+  for (const auto& d : displays_of(f, stem)) out.push_back(d.name);
+  return out;
+}
+
 std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& frames,
                                                    const std::string& stem) {
   std::map<std::string, int> uses;

@@ -22,6 +22,9 @@ std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& 
 // or an image cannot be written.
 std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const JobRec& job, int frame);
 
+// The scene's Display names of a frame (a default when it has none), in order.
+std::vector<std::string> display_paths(const FrameSpec& f, const std::string& scene_stem);
+
 std::filesystem::path output_dir(const std::filesystem::path& data_dir, const std::string& job);
 
 }  // namespace reyes

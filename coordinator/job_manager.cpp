@@ -38,10 +38,17 @@ JobRec* JobManager::find_locked(const std::string& id) {
   return nullptr;
 }
 
-static std::vector<FrameRec> make_frames(std::vector<FrameSpec> specs, int bucket_size) {
+static std::vector<FrameRec> make_frames(std::vector<FrameSpec> specs, int bucket_size,
+                                         const std::string& output_override) {
   std::vector<FrameRec> frames;
   for (auto& spec : specs) {
     if (bucket_size > 0) spec.bucket_w = spec.bucket_h = bucket_size;
+    if (!output_override.empty()) {
+      // Like `reyes render -o`: the first display goes to this name, its format by extension.
+      if (spec.options.displays.empty()) spec.options.displays.push_back(DisplaySpec{"", "file", "rgba", {}, {}});
+      spec.options.displays[0].name = output_override;
+      spec.options.displays[0].type = "file";
+    }
     FrameRec f;
     f.spec = std::move(spec);
     for (const PixelRect& r : bucket_grid(f.spec.image, f.spec.bucket_w, f.spec.bucket_h))
@@ -52,7 +59,8 @@ static std::vector<FrameRec> make_frames(std::vector<FrameSpec> specs, int bucke
 }
 
 std::string JobManager::submit(const std::string& name, int priority, const Manifest& manifest,
-                               int bucket_size, std::vector<FrameSpec> frames, const std::string& error) {
+                               int bucket_size, std::vector<FrameSpec> frames, const std::string& error,
+                               const std::string& output_override) {
   std::lock_guard lock(mu_);
   JobRec j;
   char buf[32];
@@ -63,8 +71,9 @@ std::string JobManager::submit(const std::string& name, int priority, const Mani
   j.seq = next_seq_++;
   j.manifest = manifest;
   j.bucket_size = bucket_size;
+  j.output_override = output_override;
   j.started = now_();
-  j.frames = make_frames(std::move(frames), bucket_size);
+  j.frames = make_frames(std::move(frames), bucket_size, output_override);
   if (!error.empty()) {
     j.state = JobState::Failed;
     j.error = error;
@@ -86,7 +95,7 @@ void JobManager::restore(const JobStore::StoredJob& stored, std::vector<FrameSpe
   JobRec j = stored.job;
   next_seq_ = std::max(next_seq_, j.seq + 1);
   if (!job_finished(j.state)) {
-    j.frames = make_frames(std::move(frames), j.bucket_size);
+    j.frames = make_frames(std::move(frames), j.bucket_size, j.output_override);
     for (const auto& b : stored.buckets) {
       if (b.frame < 0 || b.frame >= (int)j.frames.size()) continue;
       auto& fr = j.frames[b.frame];
@@ -106,7 +115,7 @@ void JobManager::restore(const JobStore::StoredJob& stored, std::vector<FrameSpe
       }
     if (!error.empty()) fail_job_locked(j, "scene cannot be loaded again after restart: " + error);
   } else {
-    j.frames = make_frames(std::move(frames), j.bucket_size);
+    j.frames = make_frames(std::move(frames), j.bucket_size, j.output_override);
     for (const auto& [f, outs] : stored.written_frames)
       if (f >= 0 && f < (int)j.frames.size()) {
         j.frames[f].written = true;
@@ -137,6 +146,31 @@ std::optional<JobRec> JobManager::job(const std::string& id) const {
   std::lock_guard lock(mu_);
   for (const auto& j : jobs_)
     if (j.id == id) return j;
+  return std::nullopt;
+}
+
+bool JobManager::with_job(const std::string& id, const std::function<void(const JobRec&, int)>& fn) const {
+  std::lock_guard lock(mu_);
+  for (const auto& j : jobs_)
+    if (j.id == id) {
+      std::set<std::string> busy;
+      for (const auto& [lid, l] : leases_)
+        if (l.job == id) busy.insert(l.worker);
+      fn(j, static_cast<int>(busy.size()));
+      return true;
+    }
+  return false;
+}
+
+std::optional<PixelRect> JobManager::bucket_rect(const std::string& id, int frame, int bucket) const {
+  std::lock_guard lock(mu_);
+  for (const auto& j : jobs_)
+    if (j.id == id) {
+      if (frame < 0 || frame >= (int)j.frames.size()) return std::nullopt;
+      const auto& b = j.frames[frame].buckets;
+      if (bucket < 0 || bucket >= (int)b.size()) return std::nullopt;
+      return b[bucket].rect;
+    }
   return std::nullopt;
 }
 

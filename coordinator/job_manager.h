@@ -18,7 +18,7 @@ struct SchedulerConfig {
   double worker_timeout_seconds = 15.0;  // a silent worker is forgotten after this
   int max_attempts = 4;               // tries of one bucket before the job fails
   int max_worker_failures = 3;        // failures of one worker on one job before it is kept off
-  int max_buckets_per_lease = 8;
+  int max_buckets_per_lease = 32;
 };
 
 struct CompleteResult {
@@ -34,11 +34,15 @@ class JobManager {
 
   // Jobs. `frames` come from analysing the scene; `error` non-empty fails the job at once.
   std::string submit(const std::string& name, int priority, const Manifest& manifest,
-                     int bucket_size, std::vector<FrameSpec> frames, const std::string& error);
+                     int bucket_size, std::vector<FrameSpec> frames, const std::string& error,
+                     const std::string& output_override = "");
   // Re-creates a stored job after a restart (frames from analysing its scene again).
   void restore(const JobStore::StoredJob& stored, std::vector<FrameSpec> frames, const std::string& error);
   bool cancel(const std::string& job_id);
   std::optional<JobRec> job(const std::string& job_id) const;
+  // Calls fn(job, workers_busy) under the lock, without copying the job; false if unknown.
+  bool with_job(const std::string& job_id, const std::function<void(const JobRec&, int)>& fn) const;
+  std::optional<PixelRect> bucket_rect(const std::string& job_id, int frame, int bucket) const;
   std::vector<JobRec> jobs() const;
   int workers_busy(const std::string& job_id) const;
 

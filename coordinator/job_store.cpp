@@ -54,16 +54,16 @@ std::vector<std::string> split_lines(const std::string& s) {
 
 }  // namespace
 
-JobStore::JobStore(const std::filesystem::path& db_path) {
+JobStore::JobStore(const std::filesystem::path& db_path, bool durable) {
   std::filesystem::create_directories(db_path.parent_path());
   if (sqlite3_open(db_path.c_str(), &db_) != SQLITE_OK)
     throw std::runtime_error("cannot open " + db_path.string() + ": " + sqlite3_errmsg(db_));
   sqlite3_busy_timeout(db_, 5000);
   exec("PRAGMA journal_mode=WAL");
-  exec("PRAGMA synchronous=FULL");
+  exec(durable ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=OFF");
   exec("CREATE TABLE IF NOT EXISTS jobs (id TEXT PRIMARY KEY, name TEXT, priority INTEGER, "
        "seq INTEGER, state INTEGER, error TEXT, manifest TEXT, bucket_size INTEGER, started REAL, "
-       "finished REAL)");
+       "finished REAL, output_override TEXT)");
   exec("CREATE TABLE IF NOT EXISTS buckets (job TEXT, frame INTEGER, bucket INTEGER, state INTEGER, "
        "attempts INTEGER, digest TEXT, PRIMARY KEY (job, frame, bucket))");
   exec("CREATE TABLE IF NOT EXISTS frames (job TEXT, frame INTEGER, outputs TEXT, "
@@ -85,10 +85,10 @@ void JobStore::insert_job(const JobRec& j) {
   std::lock_guard lock(mu_);
   exec("BEGIN");
   try {
-    Stmt s(db_, "INSERT OR REPLACE INTO jobs VALUES (?,?,?,?,?,?,?,?,?,?)");
+    Stmt s(db_, "INSERT OR REPLACE INTO jobs VALUES (?,?,?,?,?,?,?,?,?,?,?)");
     s.bind(1, j.id).bind(2, j.name).bind(3, (long long)j.priority).bind(4, j.seq)
         .bind(5, (long long)j.state).bind(6, j.error).bind(7, j.manifest.serialize())
-        .bind(8, (long long)j.bucket_size).bind(9, j.started).bind(10, j.finished);
+        .bind(8, (long long)j.bucket_size).bind(9, j.started).bind(10, j.finished).bind(11, j.output_override);
     s.run(db_);
     Stmt b(db_, "INSERT OR REPLACE INTO buckets VALUES (?,?,?,0,0,'')");
     for (size_t f = 0; f < j.frames.size(); ++f)
@@ -136,7 +136,7 @@ std::vector<JobStore::StoredJob> JobStore::load_all() {
   std::vector<StoredJob> out;
   std::map<std::string, size_t> index;
   {
-    Stmt s(db_, "SELECT id, name, priority, seq, state, error, manifest, bucket_size, started, finished "
+    Stmt s(db_, "SELECT id, name, priority, seq, state, error, manifest, bucket_size, started, finished, output_override "
                 "FROM jobs ORDER BY seq");
     while (sqlite3_step(s.s) == SQLITE_ROW) {
       StoredJob sj;
@@ -150,6 +150,7 @@ std::vector<JobStore::StoredJob> JobStore::load_all() {
       sj.job.bucket_size = sqlite3_column_int(s.s, 7);
       sj.job.started = sqlite3_column_double(s.s, 8);
       sj.job.finished = sqlite3_column_double(s.s, 9);
+      sj.job.output_override = s.text(10);
       index[sj.job.id] = out.size();
       out.push_back(std::move(sj));
     }

@@ -15,7 +15,8 @@ namespace reyes {
 class JobStore {
  public:
   // Opens (creating if needed) data_dir/coordinator.db. Throws std::runtime_error on failure.
-  explicit JobStore(const std::filesystem::path& db_path);
+  // durable=false (the embedded farm) trades crash safety for speed: no fsync.
+  explicit JobStore(const std::filesystem::path& db_path, bool durable = true);
   ~JobStore();
   JobStore(const JobStore&) = delete;
   JobStore& operator=(const JobStore&) = delete;

@@ -54,6 +54,7 @@ struct JobRec {
   std::string error;
   Manifest manifest;
   int bucket_size = 0;  // 0: the scene's
+  std::string output_override;  // first Display's file name, when the client chose one
   std::vector<FrameRec> frames;
   std::map<std::string, int> worker_failures;  // worker id -> failed buckets
   double started = 0, finished = 0;

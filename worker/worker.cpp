@@ -7,6 +7,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
 #include <thread>
 
 #include "common/core/sha256.h"
@@ -30,6 +33,57 @@ void sleep_for(double s) { std::this_thread::sleep_for(std::chrono::duration<dou
 
 }  // namespace
 
+// Tiles waiting to be sent, delivered in order by one thread.
+class Outbox {
+ public:
+  using Send = std::function<void(const v1::CompleteBucketRequest&)>;
+  explicit Outbox(Send send) : send_(std::move(send)), thread_([this] { loop(); }) {}
+  ~Outbox() {
+    {
+      std::lock_guard lock(mu_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void push(std::unique_ptr<v1::CompleteBucketRequest> r) {
+    {
+      std::lock_guard lock(mu_);
+      queue_.push_back(std::move(r));
+    }
+    cv_.notify_all();
+  }
+  // Waits until every queued tile has been sent.
+  void drain() {
+    std::unique_lock lock(mu_);
+    cv_.wait(lock, [&] { return queue_.empty() && in_flight_ == 0; });
+  }
+
+ private:
+  void loop() {
+    std::unique_lock lock(mu_);
+    for (;;) {
+      cv_.wait(lock, [&] { return done_ || !queue_.empty(); });
+      if (queue_.empty()) return;
+      auto r = std::move(queue_.front());
+      queue_.pop_front();
+      ++in_flight_;
+      lock.unlock();
+      send_(*r);
+      lock.lock();
+      --in_flight_;
+      cv_.notify_all();
+    }
+  }
+  Send send_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<std::unique_ptr<v1::CompleteBucketRequest>> queue_;
+  int in_flight_ = 0;
+  bool done_ = false;
+  std::thread thread_;
+};
+
 struct Worker::Impl {
   std::shared_ptr<grpc::Channel> channel;
   std::unique_ptr<v1::Workers::Stub> stub;
@@ -41,6 +95,7 @@ struct Worker::Impl {
   // Grids shared between the buckets of a frame this worker renders.
   std::string cache_frame;
   std::shared_ptr<GridCache> grids;
+  std::unique_ptr<Outbox> outbox;
 };
 
 Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::move(cfg)) {
@@ -60,6 +115,18 @@ Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::mo
   impl_->channel = grpc::CreateCustomChannel(cfg_.coordinator, grpc::InsecureChannelCredentials(), args);
   impl_->stub = v1::Workers::NewStub(impl_->channel);
   impl_->scenes = std::make_unique<SceneCache>(cfg_.cache_dir, cfg_.cache_bytes);
+  Impl* im = impl_.get();
+  impl_->outbox = std::make_unique<Outbox>([im](const v1::CompleteBucketRequest& req) {
+    v1::CompleteBucketResponse resp;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      grpc::ClientContext ctx;
+      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+      grpc::Status st = im->stub->CompleteBucket(&ctx, req, &resp);
+      if (st.ok()) return;
+      spdlog::warn("bucket {} not delivered ({}); attempt {}", req.bucket(), st.error_message(), attempt + 1);
+      std::this_thread::sleep_for(std::chrono::milliseconds(200 << attempt));
+    }
+  });
 }
 
 Worker::~Worker() = default;
@@ -138,7 +205,7 @@ int Worker::run() {
     }
     v1::LeaseRequest lreq;
     lreq.set_worker_id(wid);
-    lreq.set_max_buckets(std::max(2, cfg_.threads * 2));
+    lreq.set_max_buckets(std::max(4, cfg_.threads * 8));
     v1::LeaseResponse lresp;
     grpc::ClientContext lctx;
     lctx.set_deadline(deadline(10.0));
@@ -238,22 +305,20 @@ int Worker::run() {
               scene_msg = e.what();
               return;
             }
-            v1::CompleteBucketRequest req;
-            req.set_worker_id(wid);
-            req.set_lease_id(lease.lease_id());
-            req.set_job_id(lease.job_id());
-            req.set_frame(lease.frame());
-            req.set_bucket(b.index());
-            req.set_tile(encode_tile(tile));
-            req.set_tile_digest(sha256_hex(req.tile()));
-            v1::CompleteBucketResponse resp;
-            grpc::ClientContext cctx;
-            cctx.set_deadline(deadline(30.0));
-            grpc::Status cs = im.stub->CompleteBucket(&cctx, req, &resp);
-            if (!cs.ok()) spdlog::warn("bucket {} not delivered: {}", b.index(), cs.error_message());
+            auto req = std::make_unique<v1::CompleteBucketRequest>();
+            req->set_worker_id(wid);
+            req->set_lease_id(lease.lease_id());
+            req->set_job_id(lease.job_id());
+            req->set_frame(lease.frame());
+            req->set_bucket(b.index());
+            req->set_tile(encode_tile(tile));
+            req->set_tile_digest(sha256_hex(req->tile()));
+            // Delivered by the sender thread, so rendering goes on during the round trip.
+            im.outbox->push(std::move(req));
             ++stats_.buckets;
           });
         });
+        im.outbox->drain();  // the lease's tiles are delivered before the next lease
         if (scene_failed) fail_all(scene_msg, true);
         const long long again = static_cast<long long>(grids->shaded_again() - again_before);
         stats_.grids_shaded_again += again;

@@ -12,7 +12,7 @@
 
 namespace reyes {
 
-bool write_file_durably(const std::filesystem::path& path, const std::string& data) {
+bool write_file_durably(const std::filesystem::path& path, const std::string& data, bool sync) {
   std::error_code ec;
   std::filesystem::create_directories(path.parent_path(), ec);
   std::filesystem::path tmp = path;
@@ -29,12 +29,13 @@ bool write_file_durably(const std::filesystem::path& path, const std::string& da
     }
     off += static_cast<size_t>(n);
   }
-  bool ok = ::fsync(fd) == 0;
+  bool ok = !sync || ::fsync(fd) == 0;
   ::close(fd);
   if (!ok || ::rename(tmp.c_str(), path.c_str()) != 0) {
     ::unlink(tmp.c_str());
     return false;
   }
+  if (!sync) return true;
   int dfd = ::open(path.parent_path().c_str(), O_RDONLY | O_DIRECTORY);
   if (dfd >= 0) {
     ::fsync(dfd);

@@ -1,0 +1,233 @@
+#include "cli/farm_client.h"
+
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <thread>
+
+#include "cli/render_command.h"
+#include "common/bundle/bundle_packer.h"
+#include "reyes/v1/farm.grpc.pb.h"
+
+namespace reyes {
+
+namespace {
+
+const char* state_name(v1::JobState s) {
+  switch (s) {
+    case v1::JOB_QUEUED: return "queued";
+    case v1::JOB_RUNNING: return "running";
+    case v1::JOB_DONE: return "done";
+    case v1::JOB_FAILED: return "failed";
+    case v1::JOB_CANCELLED: return "cancelled";
+    default: return "unknown";
+  }
+}
+
+JobView view_of(const v1::JobStatus& s) {
+  JobView v;
+  v.id = s.job_id();
+  v.name = s.name();
+  v.state = state_name(s.state());
+  v.error = s.error();
+  v.priority = s.priority();
+  v.workers_busy = s.workers_busy();
+  v.elapsed = s.elapsed_seconds();
+  v.grids_shaded_again = s.grids_shaded_again();
+  for (const auto& f : s.frames()) {
+    FrameView fv;
+    fv.frame = f.frame();
+    fv.done = f.buckets_done();
+    fv.total = f.buckets_total();
+    fv.written = f.written();
+    fv.outputs.assign(f.outputs().begin(), f.outputs().end());
+    fv.display_paths.assign(f.display_paths().begin(), f.display_paths().end());
+    v.frames.push_back(std::move(fv));
+  }
+  return v;
+}
+
+std::chrono::system_clock::time_point in_seconds(double s) {
+  return std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<long long>(s * 1000));
+}
+
+std::string describe(const grpc::Status& st) {
+  if (st.error_code() == grpc::StatusCode::UNAVAILABLE) return "coordinator unavailable: " + st.error_message();
+  return st.error_message();
+}
+
+}  // namespace
+
+struct FarmClient::Impl {
+  std::shared_ptr<grpc::Channel> channel;
+  std::unique_ptr<v1::Farm::Stub> stub;
+};
+
+FarmClient::FarmClient(const std::string& address) : impl_(std::make_unique<Impl>()) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  args.SetMaxSendMessageSize(64 << 20);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
+  impl_->channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  impl_->stub = v1::Farm::NewStub(impl_->channel);
+}
+
+FarmClient::~FarmClient() = default;
+
+bool FarmClient::submit(const std::string& scene, int priority, int bucket_size,
+                        const std::string& output_override, std::string* job_id, std::string* error) {
+  PackedBundle bundle;
+  if (!pack_scene(scene, bundle, error)) return false;
+  v1::FindMissingBlobsRequest fm;
+  for (const auto& f : bundle.manifest.files) fm.add_digests(f.digest);
+  v1::FindMissingBlobsResponse missing;
+  {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(in_seconds(30));
+    auto st = impl_->stub->FindMissingBlobs(&ctx, fm, &missing);
+    if (!st.ok()) return *error = describe(st), false;
+  }
+  if (missing.missing_size() > 0) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(in_seconds(600));
+    v1::PutBlobsResponse resp;
+    auto writer = impl_->stub->PutBlobs(&ctx, &resp);
+    for (const auto& d : missing.missing()) {
+      const std::string& data = bundle.blobs.at(d);
+      constexpr size_t kChunk = 1 << 20;
+      size_t off = 0;
+      do {
+        v1::BlobChunk c;
+        if (off == 0) c.set_digest(d);
+        size_t n = std::min(kChunk, data.size() - off);
+        c.set_data(data.substr(off, n));
+        off += n;
+        c.set_last(off >= data.size());
+        if (!writer->Write(c)) break;
+      } while (off < data.size());
+    }
+    writer->WritesDone();
+    auto st = writer->Finish();
+    if (!st.ok()) return *error = "upload failed: " + describe(st), false;
+  }
+  v1::SubmitJobRequest req;
+  auto* m = req.mutable_manifest();
+  m->set_scene(bundle.manifest.scene);
+  for (const auto& f : bundle.manifest.files) {
+    auto* e = m->add_files();
+    e->set_path(f.path);
+    e->set_digest(f.digest);
+    e->set_size(f.size);
+  }
+  req.set_priority(priority);
+  req.set_bucket_size(bucket_size);
+  req.set_output_override(std::filesystem::path(output_override).filename().string());
+  req.set_name(std::filesystem::path(scene).filename().string());
+  v1::SubmitJobResponse resp;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(in_seconds(600));
+  auto st = impl_->stub->SubmitJob(&ctx, req, &resp);
+  if (!st.ok()) return *error = describe(st), false;
+  *job_id = resp.job_id();
+  return true;
+}
+
+bool FarmClient::watch(const std::string& job_id, const std::function<void(const JobView&)>& on_update,
+                       JobView* final_view, std::string* error, double give_up_seconds) {
+  auto last_contact = std::chrono::steady_clock::now();
+  double backoff = 0.1;
+  for (;;) {
+    grpc::ClientContext ctx;
+    v1::WatchJobRequest req;
+    req.set_job_id(job_id);
+    auto reader = impl_->stub->WatchJob(&ctx, req);
+    v1::JobStatus st;
+    while (reader->Read(&st)) {
+      last_contact = std::chrono::steady_clock::now();
+      backoff = 0.1;
+      JobView v = view_of(st);
+      if (on_update) on_update(v);
+      if (v.finished()) {
+        if (final_view) *final_view = v;
+        ctx.TryCancel();
+        reader->Finish();
+        return true;
+      }
+    }
+    grpc::Status s = reader->Finish();
+    if (s.error_code() == grpc::StatusCode::NOT_FOUND) return *error = s.error_message(), false;
+    // The coordinator went away (or restarted): try again until it answers.
+    double away = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_contact).count();
+    if (away > give_up_seconds) return *error = "lost the coordinator: " + describe(s), false;
+    std::this_thread::sleep_for(std::chrono::duration<double>(backoff));
+    backoff = std::min(backoff * 2, 2.0);
+  }
+}
+
+bool FarmClient::get(const std::string& job_id, JobView* view, std::string* error) {
+  v1::GetJobRequest req;
+  req.set_job_id(job_id);
+  v1::JobStatus st;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(in_seconds(30));
+  auto s = impl_->stub->GetJob(&ctx, req, &st);
+  if (!s.ok()) return *error = describe(s), false;
+  *view = view_of(st);
+  return true;
+}
+
+bool FarmClient::list(std::vector<JobView>* jobs, std::string* error) {
+  v1::ListJobsRequest req;
+  v1::ListJobsResponse resp;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(in_seconds(30));
+  auto s = impl_->stub->ListJobs(&ctx, req, &resp);
+  if (!s.ok()) return *error = describe(s), false;
+  for (const auto& j : resp.jobs()) jobs->push_back(view_of(j));
+  return true;
+}
+
+bool FarmClient::cancel(const std::string& job_id, std::string* state, std::string* error) {
+  v1::CancelJobRequest req;
+  req.set_job_id(job_id);
+  v1::CancelJobResponse resp;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(in_seconds(30));
+  auto s = impl_->stub->CancelJob(&ctx, req, &resp);
+  if (!s.ok()) return *error = describe(s), false;
+  *state = state_name(resp.state());
+  return true;
+}
+
+bool FarmClient::fetch(const std::string& job_id,
+                       const std::function<bool(const std::string&, const std::string&)>& on_file,
+                       std::string* error) {
+  v1::FetchOutputRequest req;
+  req.set_job_id(job_id);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(in_seconds(600));
+  auto reader = impl_->stub->FetchOutput(&ctx, req);
+  v1::OutputChunk c;
+  std::string name, data;
+  while (reader->Read(&c)) {
+    if (!c.name().empty()) name = c.name(), data.clear();
+    data += c.data();
+    if (c.last() && !on_file(name, data)) {
+      ctx.TryCancel();
+      reader->Finish();
+      return *error = "cannot write " + name, false;
+    }
+  }
+  auto s = reader->Finish();
+  if (!s.ok()) return *error = describe(s), false;
+  return true;
+}
+
+std::string client_output_path(const FrameView& f, size_t index, const std::string& override_path,
+                               int frame_count) {
+  std::string display = index < f.display_paths.size() ? f.display_paths[index] : f.outputs.at(index);
+  return output_path(display, override_path, index == 0, f.frame, frame_count);
+}
+
+}  // namespace reyes

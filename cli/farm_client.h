@@ -1,0 +1,56 @@
+#pragma once
+// The client side of the farm API: pack and upload a scene bundle, submit, watch (with
+// reconnection), list, cancel and fetch outputs. gRPC types stay in the .cpp.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace reyes {
+
+struct FrameView {
+  int frame = 0, done = 0, total = 0;
+  bool written = false;
+  std::vector<std::string> outputs, display_paths;
+};
+
+struct JobView {
+  std::string id, name, state, error;
+  int priority = 0, workers_busy = 0;
+  double elapsed = 0;
+  long long grids_shaded_again = 0;
+  std::vector<FrameView> frames;
+  bool finished() const { return state == "done" || state == "failed" || state == "cancelled"; }
+};
+
+class FarmClient {
+ public:
+  explicit FarmClient(const std::string& address);
+  ~FarmClient();
+
+  // Packs `scene`, uploads the blobs the coordinator lacks, submits. Returns the job id.
+  bool submit(const std::string& scene, int priority, int bucket_size, const std::string& output_override,
+              std::string* job_id, std::string* error);
+  // Streams status until the job finishes; reconnects while the coordinator is away (for at
+  // most `give_up_seconds` without contact). `on_update` sees every status.
+  bool watch(const std::string& job_id, const std::function<void(const JobView&)>& on_update,
+             JobView* final_view, std::string* error, double give_up_seconds = 120);
+  bool get(const std::string& job_id, JobView* view, std::string* error);
+  bool list(std::vector<JobView>* jobs, std::string* error);
+  bool cancel(const std::string& job_id, std::string* state, std::string* error);
+  // Calls `on_file(name, contents)` for every output of a finished job.
+  bool fetch(const std::string& job_id,
+             const std::function<bool(const std::string&, const std::string&)>& on_file,
+             std::string* error);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Where the client writes output `index` of a frame: the scene's Display name, with -o
+// replacing the first display (numbered when the job has several frames).
+std::string client_output_path(const FrameView& f, size_t index, const std::string& override_path,
+                               int frame_count);
+
+}  // namespace reyes

@@ -1,0 +1,264 @@
+#include "cli/farm_commands.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "cli/farm_client.h"
+#include "cli/progress_bar.h"
+#include "coordinator/coordinator.h"
+#include "worker/worker.h"
+
+namespace reyes {
+
+namespace {
+
+// Per-frame progress lines, redrawn in place on a terminal; silent otherwise.
+class JobProgress {
+ public:
+  explicit JobProgress(bool enabled) : enabled_(enabled && stream_is_terminal(stderr)) {}
+  void update(const JobView& v) {
+    if (!enabled_) return;
+    auto now = std::chrono::steady_clock::now();
+    if (!v.finished() && now - last_ < std::chrono::milliseconds(100)) return;
+    last_ = now;
+    if (lines_ > 0) std::fprintf(stderr, "\x1b[%dA", lines_);
+    lines_ = 0;
+    for (const auto& f : v.frames) {
+      constexpr int kWidth = 30;
+      int filled = f.total ? static_cast<int>(kWidth * double(f.done) / f.total) : 0;
+      std::string bar(filled, '#');
+      bar.resize(kWidth, '-');
+      double eta = (f.done > 0 && f.done < f.total) ? v.elapsed * (f.total - f.done) / f.done : 0.0;
+      std::fprintf(stderr, "\r\x1b[2Kframe %d [%s] %d/%d buckets  %d workers  %.1fs  ETA %.1fs%s\n",
+                   f.frame, bar.c_str(), f.done, f.total, v.workers_busy, v.elapsed, eta,
+                   f.written ? "  written" : "");
+      ++lines_;
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  int lines_ = 0;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+bool write_file(const std::string& path, const std::string& data) {
+  std::filesystem::path p(path);
+  std::error_code ec;
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
+  std::ofstream out(p, std::ios::binary);
+  out.write(data.data(), static_cast<std::streamsize>(data.size()));
+  return static_cast<bool>(out);
+}
+
+// Fetches every output and writes it where `reyes render` would.
+int fetch_outputs(FarmClient& client, const JobView& job, const std::string& override_path) {
+  std::map<std::string, std::string> dest;
+  int frames = static_cast<int>(job.frames.size());
+  for (const auto& f : job.frames)
+    for (size_t i = 0; i < f.outputs.size(); ++i) dest[f.outputs[i]] = client_output_path(f, i, override_path, frames);
+  std::string err;
+  bool ok = client.fetch(job.id, [&](const std::string& name, const std::string& data) {
+    auto it = dest.find(name);
+    return write_file(it == dest.end() ? name : it->second, data);
+  }, &err);
+  if (!ok) {
+    std::fprintf(stderr, "error: %s\n", err.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+int wait_and_report(FarmClient& client, const std::string& job_id, bool progress, JobView* final_view) {
+  JobProgress bar(progress);
+  std::string err;
+  if (!client.watch(job_id, [&](const JobView& v) { bar.update(v); }, final_view, &err)) {
+    std::fprintf(stderr, "error: %s\n", err.c_str());
+    return 1;
+  }
+  if (final_view->state != "done") {
+    std::fprintf(stderr, "job %s %s%s%s\n", job_id.c_str(), final_view->state.c_str(),
+                 final_view->error.empty() ? "" : ": ", final_view->error.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int run_submit(const SubmitOptions& opt) {
+  FarmClient client(opt.coordinator);
+  std::string job_id, err;
+  if (!client.submit(opt.scene, opt.priority, opt.bucket_size, opt.output, &job_id, &err)) {
+    std::fprintf(stderr, "error: %s\n", err.c_str());
+    return 1;
+  }
+  if (!opt.wait) {
+    std::printf("%s\n", job_id.c_str());
+    return 0;
+  }
+  std::fprintf(stderr, "job %s submitted\n", job_id.c_str());
+  JobView done;
+  int rc = wait_and_report(client, job_id, opt.progress, &done);
+  if (rc != 0) return rc;
+  return fetch_outputs(client, done, opt.output);
+}
+
+int run_watch(const std::string& coordinator, const std::string& job, bool progress) {
+  FarmClient client(coordinator);
+  JobView done;
+  int rc = wait_and_report(client, job, progress, &done);
+  if (rc == 0) std::printf("%s done in %.1fs\n", job.c_str(), done.elapsed);
+  return rc;
+}
+
+static void print_json(const JobView& j) {
+  auto esc = [](const std::string& s) {
+    std::string o;
+    for (char c : s) {
+      if (c == '"' || c == '\\') o += '\\', o += c;
+      else if (c == '\n') o += "\\n";
+      else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+      else o += c;
+    }
+    return o;
+  };
+  std::printf("{\"id\":\"%s\",\"name\":\"%s\",\"state\":\"%s\",\"priority\":%d,\"error\":\"%s\","
+              "\"elapsed\":%.3f,\"workers_busy\":%d,\"grids_shaded_again\":%lld,\"frames\":[",
+              j.id.c_str(), esc(j.name).c_str(), j.state.c_str(), j.priority, esc(j.error).c_str(),
+              j.elapsed, j.workers_busy, j.grids_shaded_again);
+  for (size_t i = 0; i < j.frames.size(); ++i) {
+    const auto& f = j.frames[i];
+    std::printf("%s{\"frame\":%d,\"done\":%d,\"total\":%d,\"written\":%s}", i ? "," : "", f.frame,
+                f.done, f.total, f.written ? "true" : "false");
+  }
+  std::printf("]}");
+}
+
+int run_status(const std::string& coordinator, const std::string& job, bool json) {
+  FarmClient client(coordinator);
+  std::vector<JobView> jobs;
+  std::string err;
+  if (!job.empty()) {
+    JobView v;
+    if (!client.get(job, &v, &err)) return std::fprintf(stderr, "error: %s\n", err.c_str()), 1;
+    jobs.push_back(v);
+  } else if (!client.list(&jobs, &err)) {
+    return std::fprintf(stderr, "error: %s\n", err.c_str()), 1;
+  }
+  if (json) {
+    if (!job.empty()) print_json(jobs[0]);
+    else {
+      std::printf("[");
+      for (size_t i = 0; i < jobs.size(); ++i) {
+        if (i) std::printf(",");
+        print_json(jobs[i]);
+      }
+      std::printf("]");
+    }
+    std::printf("\n");
+    return 0;
+  }
+  for (const auto& j : jobs) {
+    int done = 0, total = 0;
+    for (const auto& f : j.frames) done += f.done, total += f.total;
+    std::printf("%s  %-9s  pri %d  %d/%d buckets  %zu frames  %.1fs  %s%s%s\n", j.id.c_str(),
+                j.state.c_str(), j.priority, done, total, j.frames.size(), j.elapsed, j.name.c_str(),
+                j.error.empty() ? "" : "  error: ", j.error.c_str());
+  }
+  return 0;
+}
+
+int run_cancel(const std::string& coordinator, const std::string& job) {
+  FarmClient client(coordinator);
+  std::string state, err;
+  if (!client.cancel(job, &state, &err)) return std::fprintf(stderr, "error: %s\n", err.c_str()), 1;
+  std::printf("%s %s\n", job.c_str(), state.c_str());
+  return 0;
+}
+
+int run_fetch(const std::string& coordinator, const std::string& job, bool wait,
+              const std::string& output, bool progress) {
+  FarmClient client(coordinator);
+  JobView v;
+  std::string err;
+  if (wait) {
+    int rc = wait_and_report(client, job, progress, &v);
+    if (rc) return rc;
+  } else {
+    if (!client.get(job, &v, &err)) return std::fprintf(stderr, "error: %s\n", err.c_str()), 1;
+    if (v.state != "done") {
+      std::fprintf(stderr, "job %s is %s%s%s\n", job.c_str(), v.state.c_str(), v.error.empty() ? "" : ": ",
+                   v.error.c_str());
+      return 1;
+    }
+  }
+  return fetch_outputs(client, v, output);
+}
+
+int run_embedded_render(const RenderCommandOptions& opt) {
+  if (!std::filesystem::is_regular_file(opt.scene)) {
+    std::fprintf(stderr, "error: %s: no such scene file\n", opt.scene.c_str());
+    return 1;
+  }
+  char tmpl[] = "/tmp/reyes-embedded-XXXXXX";
+  if (!mkdtemp(tmpl)) return std::fprintf(stderr, "error: cannot make a temporary folder\n"), 1;
+  std::filesystem::path tmp(tmpl);
+  auto level = spdlog::get_level();
+  if (level < spdlog::level::warn) spdlog::set_level(spdlog::level::warn);  // the farm's chatter
+  int rc = 1;
+  {
+    CoordinatorConfig cc;
+    cc.listen = "127.0.0.1:0";
+    cc.data_dir = tmp / "coordinator";
+    cc.durable = false;  // a crash loses only this render: no fsync per tile
+    Coordinator coord(cc);
+    std::string err;
+    if (!coord.start(&err)) {
+      std::fprintf(stderr, "error: embedded coordinator: %s\n", err.c_str());
+    } else {
+      std::string addr = "127.0.0.1:" + std::to_string(coord.port());
+      WorkerConfig wc;
+      wc.coordinator = addr;
+      wc.threads = opt.threads;
+      wc.name = "embedded";
+      wc.cache_dir = tmp / "worker";
+      Worker worker(wc);
+      std::thread worker_thread([&] { worker.run(); });
+      SubmitOptions so;
+      so.scene = opt.scene;
+      so.coordinator = addr;
+      so.output = opt.output;
+      so.wait = true;
+      so.bucket_size = opt.bucket_size.value_or(0);
+      so.progress = opt.progress;
+      FarmClient client(addr);
+      std::string job_id;
+      if (!client.submit(opt.scene, 0, so.bucket_size, opt.output, &job_id, &err)) {
+        std::fprintf(stderr, "error: %s\n", err.c_str());
+      } else {
+        JobView done;
+        rc = wait_and_report(client, job_id, opt.progress, &done);
+        if (rc == 0) rc = fetch_outputs(client, done, opt.output);
+        if (rc == 0 && opt.stats)
+          std::fprintf(stderr, "%s: %.3fs through the embedded farm, %lld grids shaded more than once\n",
+                       opt.scene.c_str(), done.elapsed, done.grids_shaded_again);
+      }
+      worker.stop();
+      worker_thread.join();
+      coord.shutdown();
+    }
+  }
+  spdlog::set_level(level);
+  std::error_code ec;
+  std::filesystem::remove_all(tmp, ec);
+  return rc;
+}
+
+}  // namespace reyes
