@@ -13,6 +13,7 @@ set(REYES_UNIT_TESTS
   image_analytic_test
   determinism_test
   shared_scenes_test
+  bundle_test
 )
 include(GoogleTest)
 foreach(t ${REYES_UNIT_TESTS})
@@ -21,6 +22,17 @@ foreach(t ${REYES_UNIT_TESTS})
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 
+add_executable(job_manager_test job_manager_test.cpp)
+target_link_libraries(job_manager_test PRIVATE reyes_coordinator_lib GTest::gtest_main)
+gtest_discover_tests(job_manager_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
 add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:reyes> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)
+
+# Farm tests with real processes on loopback (coordinator, workers, client; SIGKILL faults).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME farm_processes
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.py
+                 $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(farm_processes PROPERTIES TIMEOUT 1500)

@@ -6,6 +6,7 @@ SCENES="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 fail=0
+export SOURCE_DATE_EPOCH=1700000000
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fail=1; fi; }
 
 cd "$tmp"

@@ -3,6 +3,8 @@
 #include <OpenImageIO/imageio.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <stdexcept>
 
@@ -65,6 +67,16 @@ void write_display(const FrameImage& image, const DisplaySpec& d, const Options&
   if (auto it = d.string_params.find("compression"); it != d.string_params.end())
     spec.attribute("compression", it->second);
   spec.attribute("Software", "reyes-farm");
+  // Reproducible files: with SOURCE_DATE_EPOCH set, the time stamp is that time, so the same
+  // render gives the same bytes (otherwise the writer stamps the current time).
+  if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH")) {
+    std::time_t t = static_cast<std::time_t>(std::strtoll(epoch, nullptr, 10));
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y:%m:%d %H:%M:%S", &tm);
+    spec.attribute("DateTime", buf);
+  }
 
   const uint32_t seed = mix32(0xd17u + static_cast<uint32_t>(opt.frame_number));
   std::vector<float> fdata;

@@ -1,0 +1,257 @@
+#!/usr/bin/env python3
+"""Farm tests with real processes on loopback: a coordinator and workers render jobs; workers
+and the coordinator are killed with SIGKILL; images must be the same bytes as a local render.
+Every wait is bounded; every process started here is ended here, even on failure.
+
+usage: farm_test.py BIN_DIR SCENES_DIR [test-name ...]"""
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+BIN, SCENES = sys.argv[1], sys.argv[2]
+os.environ["SOURCE_DATE_EPOCH"] = "1700000000"  # reproducible TIFF time stamps: same bytes
+ONLY = sys.argv[3:]
+SCENE = os.path.join(SCENES, "farm", "frames.rib")
+FRAMES = ["out.0001.tif", "out.0002.tif", "out.0003.tif"]
+procs = []
+
+
+def free_port():
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+def spawn(args, log):
+    p = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+    procs.append(p)
+    return p
+
+
+def stop_all():
+    for p in procs:
+        if p.poll() is None:
+            p.kill()
+    for p in procs:
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            pass
+    procs.clear()
+
+
+class Farm:
+    def __init__(self, root, lease_timeout=2.0):
+        self.root = root
+        self.data = os.path.join(root, "coord")
+        self.port = free_port()
+        self.addr = f"127.0.0.1:{self.port}"
+        self.lease_timeout = lease_timeout
+        self.workers = []
+        self.coord = None
+
+    def start_coordinator(self):
+        log = open(os.path.join(self.root, "coordinator.log"), "a")
+        self.coord = spawn([os.path.join(BIN, "reyes-coordinator"), "--listen", self.addr, "--data-dir",
+                            self.data, "--lease-timeout", str(self.lease_timeout)], log)
+        deadline = time.time() + 20
+        while time.time() < deadline:
+            if self.reyes("status", "--json", check=False, timeout=5).returncode == 0:
+                return
+            time.sleep(0.1)
+        raise AssertionError("coordinator did not come up")
+
+    def start_worker(self, name, threads=1, extra=()):
+        log = open(os.path.join(self.root, f"worker-{name}.log"), "a")
+        w = spawn([os.path.join(BIN, "reyes-worker"), "--coordinator", self.addr, "--threads", str(threads),
+                   "--name", name, "--cache-dir", os.path.join(self.root, f"cache-{name}"), *extra], log)
+        self.workers.append(w)
+        return w
+
+    def reyes(self, *args, check=True, timeout=300, cwd=None):
+        r = subprocess.run([os.path.join(BIN, "reyes"), *args, "--coordinator", self.addr], capture_output=True,
+                           text=True, timeout=timeout, cwd=cwd or self.root)
+        if check and r.returncode != 0:
+            raise AssertionError(f"reyes {' '.join(args)} failed ({r.returncode}): {r.stderr}")
+        return r
+
+    def status(self, job):
+        return json.loads(self.reyes("status", job, "--json", timeout=10).stdout)
+
+    def wait_for_buckets(self, job, at_least, timeout=120):
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            st = self.status(job)
+            done = sum(f["done"] for f in st["frames"])
+            if done >= at_least or st["state"] in ("done", "failed", "cancelled"):
+                return done, st
+            time.sleep(0.05)
+        raise AssertionError(f"job {job} did not reach {at_least} buckets")
+
+
+def read(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
+def reference(root):
+    """The three frames rendered in-process by `reyes render --local`."""
+    ref = os.path.join(root, "ref")
+    os.makedirs(ref, exist_ok=True)
+    r = subprocess.run([os.path.join(BIN, "reyes"), "render", SCENE, "--local", "-q", "-o", "out.tif"],
+                       cwd=ref, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    return {name: read(os.path.join(ref, name)) for name in FRAMES}
+
+
+def assert_same(ref, folder, what):
+    for name in FRAMES:
+        got = read(os.path.join(folder, name))
+        assert got == ref[name], f"{what}: {name} differs from the local render"
+
+
+def fetch(farm, job, folder):
+    os.makedirs(folder, exist_ok=True)
+    farm.reyes("fetch", job, "--wait", "-o", "out.tif", cwd=folder, timeout=600)
+
+
+def test_three_workers_multi_frame(root, ref):
+    farm = Farm(root)
+    farm.start_coordinator()
+    for n in ("a", "b", "c"):
+        farm.start_worker(n)
+    out = os.path.join(root, "out")
+    os.makedirs(out)
+    farm.reyes("submit", SCENE, "--wait", "-o", "out.tif", "-q", cwd=out, timeout=600)
+    assert_same(ref, out, "three workers")
+
+
+def test_worker_counts_give_same_bytes(root, ref):
+    for count in (1, 2):
+        sub = os.path.join(root, f"n{count}")
+        os.makedirs(sub)
+        farm = Farm(sub)
+        farm.start_coordinator()
+        for i in range(count):
+            farm.start_worker(f"w{i}")
+        farm.reyes("submit", SCENE, "--wait", "-o", "out.tif", "-q", cwd=sub, timeout=600)
+        assert_same(ref, sub, f"{count} workers")
+        stop_all()
+    emb = os.path.join(root, "embedded")
+    os.makedirs(emb)
+    r = subprocess.run([os.path.join(BIN, "reyes"), "render", SCENE, "-q", "-o", "out.tif", "--bucket-size", "32"],
+                       cwd=emb, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert_same(ref, emb, "embedded farm with 32-pixel buckets")
+
+
+def test_worker_killed_mid_frame(root, ref):
+    farm = Farm(root)
+    farm.start_coordinator()
+    victim = farm.start_worker("victim")
+    farm.start_worker("b")
+    farm.start_worker("c")
+    job = farm.reyes("submit", SCENE).stdout.strip()
+    done, _ = farm.wait_for_buckets(job, 200)
+    victim.send_signal(signal.SIGKILL)
+    victim.wait(timeout=10)
+    fetch(farm, job, os.path.join(root, "out"))
+    assert_same(ref, os.path.join(root, "out"), "after a worker was killed")
+    st = farm.status(job)
+    assert st["state"] == "done", st
+
+
+def test_coordinator_restart_keeps_tiles(root, ref):
+    farm = Farm(root, lease_timeout=2.0)
+    farm.start_coordinator()
+    farm.start_worker("a")
+    farm.start_worker("b")
+    job = farm.reyes("submit", SCENE).stdout.strip()
+    before, _ = farm.wait_for_buckets(job, 600)
+    farm.coord.send_signal(signal.SIGKILL)
+    farm.coord.wait(timeout=10)
+    time.sleep(0.5)
+    farm.start_coordinator()
+    st = farm.status(job)
+    after = sum(f["done"] for f in st["frames"])
+    assert after >= before, f"finished tiles lost: {before} before the kill, {after} after the restart"
+    fetch(farm, job, os.path.join(root, "out"))
+    assert_same(ref, os.path.join(root, "out"), "after a coordinator restart")
+
+
+def test_late_worker_gets_work(root, ref):
+    farm = Farm(root)
+    farm.start_coordinator()
+    job = farm.reyes("submit", SCENE).stdout.strip()
+    time.sleep(1.0)
+    st = farm.status(job)
+    assert st["state"] == "queued", st
+    farm.start_worker("late", threads=2)
+    fetch(farm, job, os.path.join(root, "out"))
+    assert_same(ref, os.path.join(root, "out"), "late worker")
+
+
+def test_bad_scene_fails_with_the_parse_error(root, ref):
+    farm = Farm(root)
+    farm.start_coordinator()
+    farm.start_worker("a")
+    bad = os.path.join(root, "bad.rib")
+    with open(bad, "w") as f:
+        f.write('WorldBegin\nSphere 1 [ -1 "x" ] 360\nWorldEnd\n')
+    r = farm.reyes("submit", bad, "--wait", "-q", check=False, timeout=60)
+    assert r.returncode != 0, "a bad scene must fail"
+    assert "bad.rib:2" in r.stderr and "syntax error" in r.stderr, r.stderr
+
+
+def test_wrong_version_is_refused(root, ref):
+    farm = Farm(root)
+    farm.start_coordinator()
+    w = farm.start_worker("old", extra=("--version-override", "0.0.0-old"))
+    rc = w.wait(timeout=30)
+    assert rc == 3, f"worker of the wrong version exited {rc}"
+    log = open(os.path.join(root, "worker-old.log")).read()
+    assert "does not match coordinator version" in log, log
+
+
+def main():
+    tests = [(n, f) for n, f in sorted(globals().items()) if n.startswith("test_")]
+    if ONLY:
+        tests = [(n, f) for n, f in tests if n in ONLY]
+    top = tempfile.mkdtemp(prefix="reyes-farm-test-")
+    passed = failed = 0
+    try:
+        ref = reference(top)
+        for name, fn in tests:
+            root = os.path.join(top, name)
+            os.makedirs(root)
+            t0 = time.time()
+            try:
+                fn(root, ref)
+                passed += 1
+                print(f"ok: {name} ({time.time() - t0:.1f}s)", flush=True)
+            except Exception as e:  # report, clean up, go on
+                failed += 1
+                print(f"FAIL: {name}: {e}", flush=True)
+                for log in sorted(os.listdir(root)):
+                    if log.endswith(".log"):
+                        print(f"--- {log} (tail)")
+                        print("".join(open(os.path.join(root, log)).readlines()[-15:]))
+            finally:
+                stop_all()
+    finally:
+        stop_all()
+        shutil.rmtree(top, ignore_errors=True)
+    print(f"{passed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

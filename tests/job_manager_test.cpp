@@ -1,0 +1,208 @@
+// The coordinator's scheduling logic with an injected clock, and its SQLite store.
+#include "coordinator/job_manager.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace reyes {
+namespace {
+
+constexpr const char* kVersion = "test-1";
+
+struct Fixture : ::testing::Test {
+  double now = 1000.0;
+  SchedulerConfig cfg;
+  std::unique_ptr<JobManager> jm;
+  void SetUp() override {
+    cfg.lease_seconds = 10;
+    cfg.worker_timeout_seconds = 30;
+    cfg.max_attempts = 3;
+    cfg.max_worker_failures = 2;
+    cfg.max_buckets_per_lease = 4;
+    jm = std::make_unique<JobManager>(cfg, nullptr, [this] { return now; }, kVersion);
+  }
+  static std::vector<FrameSpec> frames(int n, int w = 64, int h = 32, int bucket = 16) {
+    std::vector<FrameSpec> out;
+    for (int i = 0; i < n; ++i) {
+      FrameSpec f;
+      f.number = i + 1;
+      f.image = {0, 0, w, h};
+      f.bucket_w = f.bucket_h = bucket;
+      out.push_back(f);
+    }
+    return out;
+  }
+  std::string worker(const char* name) {
+    std::string err;
+    return jm->register_worker(name, kVersion, 2, &err);
+  }
+  void finish_lease(const std::string& w, const LeaseGrant& g) {
+    for (const auto& [k, r] : g.buckets) EXPECT_TRUE(jm->complete(w, g.lease_id, g.job_id, g.frame, k, "d" + std::to_string(k), 0).accepted);
+  }
+};
+
+TEST_F(Fixture, LeasesAdjacentBucketsAndFinishesFrames) {
+  std::string job = jm->submit("j", 0, {}, 0, frames(2), "");
+  std::string w = worker("a");
+  auto g = jm->lease(w, 10, nullptr);
+  ASSERT_TRUE(g);
+  ASSERT_EQ(g->buckets.size(), 4u);  // capped by max_buckets_per_lease
+  for (size_t i = 0; i < g->buckets.size(); ++i) EXPECT_EQ(g->buckets[i].first, int(i));
+  EXPECT_EQ(jm->job(job)->state, JobState::Running);
+  finish_lease(w, *g);
+  auto g2 = jm->lease(w, 10, nullptr);
+  ASSERT_TRUE(g2);
+  finish_lease(w, *g2);  // 8 buckets: frame 0 complete
+  auto todo = jm->frames_to_write();
+  ASSERT_EQ(todo.size(), 1u);
+  EXPECT_EQ(todo[0].second, 0);
+  jm->frame_written(job, 0, {"a.tif"});
+  EXPECT_EQ(jm->job(job)->state, JobState::Running);
+  for (int i = 0; i < 2; ++i) finish_lease(w, *jm->lease(w, 10, nullptr));
+  jm->frame_written(job, 1, {"b.tif"});
+  EXPECT_EQ(jm->job(job)->state, JobState::Done);
+  EXPECT_FALSE(jm->lease(w, 10, nullptr));
+}
+
+TEST_F(Fixture, ExpiredLeasesGoToAnotherWorkerAndAttemptsAreBounded) {
+  std::string job = jm->submit("j", 0, {}, 0, frames(1, 16, 16), "");  // one bucket
+  std::string a = worker("a"), b = worker("b");
+  auto g = jm->lease(a, 1, nullptr);
+  ASSERT_TRUE(g);
+  EXPECT_FALSE(jm->lease(b, 1, nullptr));  // nothing else to do
+  now += 11;
+  jm->heartbeat(b, {}, nullptr);
+  EXPECT_EQ(jm->expire(), 1);
+  EXPECT_FALSE(jm->lease(a, 1, nullptr));  // a already tried it; b is alive
+  auto g2 = jm->lease(b, 1, nullptr);
+  ASSERT_TRUE(g2);
+  now += 11;
+  jm->expire();
+  std::string c = worker("c");
+  ASSERT_TRUE(jm->lease(c, 1, nullptr));
+  now += 11;
+  jm->expire();  // third failed attempt: the job fails
+  auto j = jm->job(job);
+  EXPECT_EQ(j->state, JobState::Failed);
+  EXPECT_NE(j->error.find("failed 3 times"), std::string::npos) << j->error;
+}
+
+TEST_F(Fixture, HeartbeatsKeepLeasesAlive) {
+  jm->submit("j", 0, {}, 0, frames(1), "");
+  std::string a = worker("a");
+  auto g = jm->lease(a, 2, nullptr);
+  for (int i = 0; i < 5; ++i) {
+    now += 6;
+    EXPECT_TRUE(jm->heartbeat(a, {g->lease_id}, nullptr).empty());
+    EXPECT_EQ(jm->expire(), 0);
+  }
+  bool unknown = false;
+  jm->heartbeat("nobody", {}, &unknown);
+  EXPECT_TRUE(unknown);
+}
+
+TEST_F(Fixture, StaleAndDuplicateTiles) {
+  std::string job = jm->submit("j", 0, {}, 0, frames(1, 32, 16), "");  // two buckets
+  std::string a = worker("a"), b = worker("b");
+  auto g = jm->lease(a, 2, nullptr);
+  now += 11;
+  jm->heartbeat(b, {}, nullptr);
+  jm->expire();
+  // a's lease expired, but bucket 0 is still open: the late tile is taken.
+  EXPECT_TRUE(jm->complete(a, g->lease_id, job, 0, 0, "x", 0).accepted);
+  // The same tile again: refused, identical.
+  auto dup = jm->complete(b, "other", job, 0, 0, "x", 0);
+  EXPECT_FALSE(dup.accepted);
+  EXPECT_NE(dup.reason.find("identical"), std::string::npos);
+  EXPECT_FALSE(jm->worker_suspect(b));
+  // A different tile for a finished bucket marks the sender suspect.
+  auto bad = jm->complete(b, "other", job, 0, 0, "y", 0);
+  EXPECT_FALSE(bad.accepted);
+  EXPECT_TRUE(jm->worker_suspect(b));
+}
+
+TEST_F(Fixture, FailingWorkersAreKeptOffAJob) {
+  std::string job = jm->submit("j", 0, {}, 0, frames(1, 64, 64), "");
+  std::string a = worker("a"), b = worker("b");
+  for (int i = 0; i < 2; ++i) {
+    auto g = jm->lease(a, 1, nullptr);
+    ASSERT_TRUE(g);
+    jm->fail(a, g->lease_id, job, g->frame, {g->buckets[0].first}, false, "out of memory");
+  }
+  EXPECT_FALSE(jm->lease(a, 1, nullptr));  // two failures: a is kept off the job
+  EXPECT_TRUE(jm->lease(b, 1, nullptr));
+}
+
+TEST_F(Fixture, SceneErrorsFailTheJobAtOnce) {
+  std::string job = jm->submit("bad", 0, {}, 0, {}, "scene.rib:3: Sphere: expected 4 numbers");
+  auto j = jm->job(job);
+  EXPECT_EQ(j->state, JobState::Failed);
+  EXPECT_NE(j->error.find("scene.rib:3"), std::string::npos);
+  std::string job2 = jm->submit("ok", 0, {}, 0, frames(1), "");
+  std::string a = worker("a");
+  auto g = jm->lease(a, 1, nullptr);
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->job_id, job2);
+  jm->fail(a, g->lease_id, job2, 0, {0}, true, "missing shader");
+  EXPECT_EQ(jm->job(job2)->state, JobState::Failed);
+  EXPECT_EQ(jm->job(job2)->error, "missing shader");
+}
+
+TEST_F(Fixture, WrongVersionIsRefused) {
+  std::string err;
+  EXPECT_TRUE(jm->register_worker("old", "test-0", 1, &err).empty());
+  EXPECT_NE(err.find("does not match"), std::string::npos);
+}
+
+TEST_F(Fixture, PriorityOrderAndCancel) {
+  std::string low = jm->submit("low", 0, {}, 0, frames(1), "");
+  std::string high = jm->submit("high", 5, {}, 0, frames(1), "");
+  std::string a = worker("a");
+  EXPECT_EQ(jm->lease(a, 1, nullptr)->job_id, high);
+  EXPECT_TRUE(jm->cancel(high));
+  EXPECT_EQ(jm->job(high)->state, JobState::Cancelled);
+  EXPECT_EQ(jm->lease(a, 1, nullptr)->job_id, low);
+  EXPECT_FALSE(jm->cancel("nope"));
+}
+
+TEST_F(Fixture, BucketSizeOverride) {
+  std::string job = jm->submit("j", 0, {}, 32, frames(1, 64, 64, 16), "");
+  EXPECT_EQ(jm->job(job)->frames[0].buckets.size(), 4u);
+  EXPECT_EQ(bucket_grid({0, 0, 70, 20}, 32, 16).size(), 6u);
+}
+
+TEST(JobStore, RestartKeepsFinishedBuckets) {
+  auto dir = std::filesystem::temp_directory_path() / ("reyes_store_test_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  double now = 50;
+  std::string job;
+  {
+    JobStore store(dir / "c.db");
+    JobManager jm({}, &store, [&] { return now; }, kVersion);
+    job = jm.submit("j", 3, Manifest{"s.rib", {{"s.rib", std::string(64, 'a'), 10}}}, 0, Fixture::frames(1, 32, 16), "");
+    std::string err;
+    std::string w = jm.register_worker("a", kVersion, 1, &err);
+    auto g = jm.lease(w, 1, nullptr);
+    ASSERT_TRUE(g);
+    ASSERT_TRUE(jm.complete(w, g->lease_id, job, 0, g->buckets[0].first, "tile0", 0).accepted);
+    jm.lease(w, 1, nullptr);  // leased, never finished: must come back pending
+  }
+  JobStore store(dir / "c.db");
+  auto stored = store.load_all();
+  ASSERT_EQ(stored.size(), 1u);
+  EXPECT_EQ(stored[0].job.priority, 3);
+  EXPECT_EQ(stored[0].job.manifest.scene, "s.rib");
+  JobManager jm({}, &store, [&] { return now; }, kVersion);
+  jm.restore(stored[0], Fixture::frames(1, 32, 16), "");
+  auto j = jm.job(job);
+  ASSERT_TRUE(j);
+  EXPECT_EQ(j->frames[0].done, 1);
+  EXPECT_EQ(j->frames[0].buckets[0].state, BucketState::Done);
+  EXPECT_EQ(j->frames[0].buckets[0].tile_digest, "tile0");
+  EXPECT_EQ(j->frames[0].buckets[1].state, BucketState::Pending);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace reyes
