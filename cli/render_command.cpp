@@ -79,10 +79,11 @@ int run_render_command(const RenderCommandOptions& opt) {
       const BucketStats& s = fr.stats;
       std::fprintf(stderr,
                    "%s: %.3fs, %d buckets, %llu grids, %llu micropolygons diced, %llu sampled, "
-                   "%llu sample hits%s\n",
+                   "%llu sample hits, %llu grids shaded more than once%s\n",
                    label.c_str(), fr.seconds, fr.buckets, (unsigned long long)s.grids,
                    (unsigned long long)s.micropolygons_diced,
                    (unsigned long long)s.micropolygons_sampled, (unsigned long long)s.sample_hits,
+                   (unsigned long long)fr.grids_shaded_again,
                    s.used_fragments ? ", A-buffer used" : "");
     }
     if (fr.stats.eye_culled > 0)

@@ -285,7 +285,6 @@ int Worker::run() {
         std::atomic<bool> scene_failed{false};
         std::string scene_msg;
         std::mutex msg_mu;
-        const uint64_t again_before = grids->shaded_again();
         arena.execute([&] {
           tbb::parallel_for(0, lease.buckets_size(), [&](int i) {
             {
@@ -313,21 +312,21 @@ int Worker::run() {
             req->set_bucket(b.index());
             req->set_tile(encode_tile(tile));
             req->set_tile_digest(sha256_hex(req->tile()));
+            req->set_grids_shaded_again(static_cast<long long>(ctx.stats.grids_shaded_again));
             // Delivered by the sender thread, so rendering goes on during the round trip.
             im.outbox->push(std::move(req));
             ++stats_.buckets;
+            stats_.grids_shaded_again += static_cast<long long>(ctx.stats.grids_shaded_again);
           });
         });
-        im.outbox->drain();  // the lease's tiles are delivered before the next lease
         if (scene_failed) fail_all(scene_msg, true);
-        const long long again = static_cast<long long>(grids->shaded_again() - again_before);
-        stats_.grids_shaded_again += again;
       }
       std::lock_guard lock(im.mu);
       im.active_leases.erase(lease.lease_id());
       im.cancelled_leases.erase(lease.lease_id());
     }
   }
+  im.outbox->drain();  // deliver every rendered tile before leaving
   stop_heartbeat();
   return 0;
 }

@@ -21,6 +21,7 @@ void BucketStats::add(const BucketStats& o) {
   fragments_dropped += o.fragments_dropped;
   eye_culled += o.eye_culled;
   depth_clamped += o.depth_clamped;
+  grids_shaded_again += o.grids_shaded_again;
   used_fragments = used_fragments || o.used_fragments;
 }
 
@@ -93,7 +94,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
         shade_grid(scene, *prim.attrs, *fresh);
         project_grid(cam, *fresh);
-        if (ctx.grids) ctx.grids->insert(key, fresh);
+        if (ctx.grids && ctx.grids->insert(key, fresh)) ++st.grids_shaded_again;
         shaded = std::move(fresh);
       }
       SampleBuffer::InsertOptions io;

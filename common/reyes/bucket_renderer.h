@@ -15,6 +15,7 @@ struct BucketStats {
   uint64_t pieces = 0, splits = 0, grids = 0, micropolygons_diced = 0;
   uint64_t micropolygons_sampled = 0, sample_hits = 0, fragments_dropped = 0;
   uint64_t eye_culled = 0, depth_clamped = 0;
+  uint64_t grids_shaded_again = 0;  // shaded here although a neighbour bucket had shaded it
   bool used_fragments = false;
   void add(const BucketStats& o);
 };

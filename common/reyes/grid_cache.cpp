@@ -18,13 +18,14 @@ std::shared_ptr<const Grid> GridCache::find(const Key& k) {
   return it->second.grid;
 }
 
-void GridCache::insert(const Key& k, std::shared_ptr<const Grid> g) {
+bool GridCache::insert(const Key& k, std::shared_ptr<const Grid> g) {
   std::lock_guard lock(mu_);
   ++shaded_;
-  if (!ever_.insert(k).second) ++shaded_again_;
-  if (entries_.count(k)) return;  // another thread shaded it meanwhile
+  const bool again = !ever_.insert(k).second;
+  if (again) ++shaded_again_;
+  if (entries_.count(k)) return again;  // another thread shaded it meanwhile
   size_t bytes = grid_bytes(*g);
-  if (bytes > max_bytes_) return;
+  if (bytes > max_bytes_) return again;
   lru_.push_front(k);
   entries_[k] = Entry{std::move(g), bytes, lru_.begin()};
   bytes_ += bytes;
@@ -34,6 +35,7 @@ void GridCache::insert(const Key& k, std::shared_ptr<const Grid> g) {
     entries_.erase(victim);
     lru_.pop_back();
   }
+  return again;
 }
 
 }  // namespace reyes

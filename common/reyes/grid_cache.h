@@ -24,8 +24,9 @@ class GridCache {
 
   static Key key_of(uint32_t prim, const ParamRange& r) { return {prim, r.u0, r.u1, r.v0, r.v1}; }
   std::shared_ptr<const Grid> find(const Key& k);
-  // Stores a freshly shaded grid; counts it as shaded again if this key was shaded before.
-  void insert(const Key& k, std::shared_ptr<const Grid> g);
+  // Stores a freshly shaded grid. Returns true when this key had been shaded before (the
+  // grid was evicted, or another thread shaded it at the same time): work done twice.
+  bool insert(const Key& k, std::shared_ptr<const Grid> g);
 
   uint64_t hits() const { return hits_; }
   uint64_t shaded() const { return shaded_; }
