@@ -31,7 +31,7 @@ void BM_JobManagerLeases(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     std::filesystem::remove_all(dir);
-    JobStore store(dir / "c.db", durable);
+    JobStore store(dir / "c.db", durable);  // durable: fsync every commit
     JobManager jm({}, &store, [] { return 0.0; }, "b");
     std::string job = jm.submit("bench", 0, {}, 0, ten_thousand_buckets(), "");
     std::string err;
@@ -66,7 +66,6 @@ void BM_CoordinatorLeasesOverGrpc(benchmark::State& state) {
     CoordinatorConfig cfg;
     cfg.listen = "127.0.0.1:0";
     cfg.data_dir = dir;
-    cfg.durable = false;
     cfg.scheduler.max_buckets_per_lease = 1;
     Coordinator coord(cfg);
     std::string err;

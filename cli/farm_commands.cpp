@@ -217,7 +217,6 @@ int run_embedded_render(const RenderCommandOptions& opt) {
     CoordinatorConfig cc;
     cc.listen = "127.0.0.1:0";
     cc.data_dir = tmp / "coordinator";
-    cc.durable = false;  // a crash loses only this render: no fsync per tile
     Coordinator coord(cc);
     std::string err;
     if (!coord.start(&err)) {

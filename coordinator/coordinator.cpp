@@ -26,7 +26,7 @@ Coordinator::~Coordinator() { shutdown(); }
 bool Coordinator::start(std::string* error) {
   try {
     std::filesystem::create_directories(cfg_.data_dir);
-    store_ = std::make_unique<JobStore>(cfg_.data_dir / "coordinator.db", cfg_.durable);
+    store_ = std::make_unique<JobStore>(cfg_.data_dir / "coordinator.db", cfg_.fsync);
   } catch (const std::exception& e) {
     if (error) *error = e.what();
     return false;
@@ -37,7 +37,16 @@ bool Coordinator::start(std::string* error) {
   for (const auto& stored : store_->load_all()) {
     std::string key = sha256_hex(stored.job.manifest.serialize()).substr(0, 24);
     SceneAnalysis a = analyze_bundle(stored.job.manifest, *blobs_, cfg_.data_dir / "scenes" / key);
-    manager_->restore(stored, std::move(a.frames), job_finished(stored.job.state) ? "" : a.error);
+    JobStore::StoredJob checked = stored;
+    for (auto& b : checked.buckets) {
+      // A bucket counts as done only if its tile is really there (a machine crash without
+      // --fsync may lose the last tiles): otherwise it is rendered again.
+      std::error_code ec;
+      if (b.state == int(BucketState::Done) &&
+          !std::filesystem::is_regular_file(tile_path(cfg_.data_dir, stored.job.id, b.frame, b.bucket, b.digest), ec))
+        b.state = int(BucketState::Pending);
+    }
+    manager_->restore(checked, std::move(a.frames), job_finished(stored.job.state) ? "" : a.error);
     if (!job_finished(stored.job.state)) spdlog::info("resumed job {}", stored.job.id);
   }
   farm_ = std::make_unique<FarmServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &stopping_);

@@ -29,7 +29,9 @@ struct CoordinatorConfig {
   size_t max_bundle_files = 100000;
   int max_message_bytes = 64 << 20;
   std::string version = REYES_VERSION;
-  bool durable = true;  // fsync tiles and the database (off only for the embedded farm)
+  // Tiles (temp file + rename) and the database (SQLite WAL) always survive a killed
+  // coordinator. fsync = true also survives a machine crash, at one fsync per tile.
+  bool fsync = false;
 };
 
 class Coordinator {

@@ -32,6 +32,22 @@ std::vector<std::string> split_chunks(const std::string& data) {
   return out;
 }
 
+namespace {
+// Streams one named blob or file as chunks; `name_first` names the first chunk.
+template <class Chunk, class Writer, class Namer>
+bool stream_chunks(Writer* writer, const std::string& data, Namer name_first) {
+  auto chunks = split_chunks(data);
+  for (size_t i = 0; i < chunks.size(); ++i) {
+    Chunk c;
+    if (i == 0) name_first(c);
+    c.set_data(chunks[i]);
+    c.set_last(i + 1 == chunks.size());
+    if (!writer->Write(c)) return false;
+  }
+  return true;
+}
+}  // namespace
+
 void to_proto(const Manifest& m, v1::Manifest* out) {
   out->set_scene(m.scene);
   for (const auto& f : m.files) {
@@ -189,14 +205,8 @@ Status FarmServiceImpl::FetchOutput(grpc::ServerContext*, const v1::FetchOutputR
     for (const auto& name : f.outputs) {
       auto data = read_whole_file(output_dir(cfg_->data_dir, j->id) / name);
       if (!data) return Status(StatusCode::DATA_LOSS, "output " + name + " is missing");
-      auto chunks = split_chunks(*data);
-      for (size_t i = 0; i < chunks.size(); ++i) {
-        v1::OutputChunk c;
-        if (i == 0) c.set_name(name);
-        c.set_data(chunks[i]);
-        c.set_last(i + 1 == chunks.size());
-        if (!writer->Write(c)) return Status::OK;
-      }
+      if (!stream_chunks<v1::OutputChunk>(writer, *data, [&](v1::OutputChunk& c) { c.set_name(name); }))
+        return Status::OK;
     }
   return Status::OK;
 }
@@ -264,7 +274,7 @@ Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext*, const v1::Comple
   // Durable before acknowledged.
   auto path = tile_path(cfg_->data_dir, req->job_id(), req->frame(), req->bucket(), req->tile_digest());
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec) && !write_file_durably(path, req->tile(), cfg_->durable))
+  if (!std::filesystem::exists(path, ec) && !write_file_durably(path, req->tile(), cfg_->fsync))
     return Status(StatusCode::INTERNAL, "cannot store tile");
   CompleteResult r = jobs_->complete(req->worker_id(), req->lease_id(), req->job_id(), req->frame(),
                                      req->bucket(), req->tile_digest(), req->grids_shaded_again());
@@ -285,14 +295,8 @@ Status WorkersServiceImpl::GetBlobs(grpc::ServerContext*, const v1::GetBlobsRequ
   for (const auto& d : req->digests()) {
     auto data = blobs_->get(d);
     if (!data) return Status(StatusCode::NOT_FOUND, "no blob " + d);
-    auto chunks = split_chunks(*data);
-    for (size_t i = 0; i < chunks.size(); ++i) {
-      v1::BlobChunk c;
-      if (i == 0) c.set_digest(d);
-      c.set_data(chunks[i]);
-      c.set_last(i + 1 == chunks.size());
-      if (!writer->Write(c)) return Status::OK;
-    }
+    if (!stream_chunks<v1::BlobChunk>(writer, *data, [&](v1::BlobChunk& c) { c.set_digest(d); }))
+      return Status::OK;
   }
   return Status::OK;
 }

@@ -63,7 +63,7 @@ class WorkersServiceImpl final : public reyes::v1::Workers::Service {
 void to_proto(const Manifest& m, v1::Manifest* out);
 Manifest from_proto(const v1::Manifest& m);
 void to_proto(const JobRec& j, int workers_busy, double now, v1::JobStatus* out);
-// Splits data into chunks of at most 1 MiB; `first` is called for the first one.
+// Splits data into chunks of at most 1 MiB (one empty chunk for empty data).
 std::vector<std::string> split_chunks(const std::string& data);
 
 }  // namespace reyes

@@ -1,5 +1,7 @@
 #include "coordinator/job_manager.h"
 
+#include "common/reyes/frame_renderer.h"
+
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -16,14 +18,6 @@ const char* job_state_name(JobState s) {
     case JobState::Cancelled: return "cancelled";
   }
   return "?";
-}
-
-std::vector<PixelRect> bucket_grid(const PixelRect& image, int bw, int bh) {
-  std::vector<PixelRect> out;
-  for (int y = image.y0; y < image.y1; y += bh)
-    for (int x = image.x0; x < image.x1; x += bw)
-      out.push_back({x, y, std::min(x + bw, image.x1), std::min(y + bh, image.y1)});
-  return out;
 }
 
 JobManager::JobManager(SchedulerConfig cfg, JobStore* store, Clock clock, std::string version)
@@ -51,8 +45,11 @@ static std::vector<FrameRec> make_frames(std::vector<FrameSpec> specs, int bucke
     }
     FrameRec f;
     f.spec = std::move(spec);
-    for (const PixelRect& r : bucket_grid(f.spec.image, f.spec.bucket_w, f.spec.bucket_h))
-      f.buckets.push_back(BucketRec{r});
+    for (const PixelRect& r : make_buckets(f.spec.image, f.spec.bucket_w, f.spec.bucket_h)) {
+      BucketRec b;
+      b.rect = r;
+      f.buckets.push_back(std::move(b));
+    }
     frames.push_back(std::move(f));
   }
   return frames;

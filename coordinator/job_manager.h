@@ -89,7 +89,4 @@ class JobManager {
   unsigned long long generation_ = 0;
 };
 
-// A bucket grid over an image: row order, each at most bw x bh.
-std::vector<PixelRect> bucket_grid(const PixelRect& image, int bw, int bh);
-
 }  // namespace reyes

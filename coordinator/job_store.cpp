@@ -54,13 +54,13 @@ std::vector<std::string> split_lines(const std::string& s) {
 
 }  // namespace
 
-JobStore::JobStore(const std::filesystem::path& db_path, bool durable) {
+JobStore::JobStore(const std::filesystem::path& db_path, bool fsync) {
   std::filesystem::create_directories(db_path.parent_path());
   if (sqlite3_open(db_path.c_str(), &db_) != SQLITE_OK)
     throw std::runtime_error("cannot open " + db_path.string() + ": " + sqlite3_errmsg(db_));
   sqlite3_busy_timeout(db_, 5000);
   exec("PRAGMA journal_mode=WAL");
-  exec(durable ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=OFF");
+  exec(fsync ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
   exec("CREATE TABLE IF NOT EXISTS jobs (id TEXT PRIMARY KEY, name TEXT, priority INTEGER, "
        "seq INTEGER, state INTEGER, error TEXT, manifest TEXT, bucket_size INTEGER, started REAL, "
        "finished REAL, output_override TEXT)");

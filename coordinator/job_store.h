@@ -15,8 +15,9 @@ namespace reyes {
 class JobStore {
  public:
   // Opens (creating if needed) data_dir/coordinator.db. Throws std::runtime_error on failure.
-  // durable=false (the embedded farm) trades crash safety for speed: no fsync.
-  explicit JobStore(const std::filesystem::path& db_path, bool durable = true);
+  // Commits survive a killed process either way (WAL); fsync = true also survives a
+  // machine crash (synchronous=FULL), at one fsync per commit.
+  explicit JobStore(const std::filesystem::path& db_path, bool fsync = false);
   ~JobStore();
   JobStore(const JobStore&) = delete;
   JobStore& operator=(const JobStore&) = delete;

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(0.2, 3600.0));
   app.add_option("--max-attempts", cfg.scheduler.max_attempts, "tries of one bucket before its job fails")
       ->capture_default_str()->check(CLI::Range(1, 100));
+  app.add_flag("--fsync", cfg.fsync, "fsync every tile and commit: survive a machine crash, not only a killed process");
   std::string port_file;
   app.add_option("--port-file", port_file, "write the chosen port to this file once listening");
   app.set_version_flag("--version", std::string("reyes-coordinator ") + REYES_VERSION);

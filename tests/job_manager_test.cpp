@@ -1,6 +1,8 @@
 // The coordinator's scheduling logic with an injected clock, and its SQLite store.
 #include "coordinator/job_manager.h"
 
+#include "common/reyes/frame_renderer.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -169,7 +171,7 @@ TEST_F(Fixture, PriorityOrderAndCancel) {
 TEST_F(Fixture, BucketSizeOverride) {
   std::string job = jm->submit("j", 0, {}, 32, frames(1, 64, 64, 16), "");
   EXPECT_EQ(jm->job(job)->frames[0].buckets.size(), 4u);
-  EXPECT_EQ(bucket_grid({0, 0, 70, 20}, 32, 16).size(), 6u);
+  EXPECT_EQ(make_buckets({0, 0, 70, 20}, 32, 16).size(), 6u);
 }
 
 TEST(JobStore, RestartKeepsFinishedBuckets) {

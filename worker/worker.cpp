@@ -2,7 +2,7 @@
 
 #include <grpcpp/grpcpp.h>
 #include <spdlog/spdlog.h>
-#include <tbb/parallel_for.h>
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 #include <unistd.h>
 
@@ -168,8 +168,35 @@ int Worker::run() {
     heartbeat.join();
   };
 
-  tbb::task_arena arena(cfg_.threads);
+  // No slot reserved for this thread: it only leases; the arena's threads render. TBB's
+  // pool has one thread fewer than the cores by default (the caller is meant to join), so
+  // it is widened to give the arena all its threads.
+  tbb::global_control pool(tbb::global_control::max_allowed_parallelism,
+                           static_cast<size_t>(cfg_.threads) + 1);
+  tbb::task_arena arena(cfg_.threads, 0);
+  std::atomic<int> inflight{0};
+  auto fail_lease = [&im, this](const v1::Lease& lease, const std::string& message, bool scene) {
+    v1::FailBucketRequest req;
+    {
+      std::lock_guard lock(im.mu);
+      req.set_worker_id(im.worker_id);
+    }
+    req.set_lease_id(lease.lease_id());
+    req.set_job_id(lease.job_id());
+    req.set_frame(lease.frame());
+    for (const auto& b : lease.buckets()) req.add_buckets(b.index());
+    req.set_kind(scene ? v1::FAILURE_SCENE : v1::FAILURE_WORKER);
+    req.set_message(message);
+    v1::FailBucketResponse resp;
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    im.stub->FailBucket(&ctx, req, &resp);
+  };
   while (!stop_) {
+    if (inflight >= std::max(4, cfg_.threads * 3)) {  // enough work in hand
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      continue;
+    }
     std::string wid;
     {
       std::lock_guard lock(im.mu);
@@ -253,25 +280,9 @@ int Worker::run() {
       std::string err;
       bool scene_error = false;
       auto scenes = im.scenes->get(lease.job_id(), manifest, fetch, &err, &scene_error);
-      auto fail_all = [&](const std::string& message, bool scene) {
-        v1::FailBucketRequest req;
-        req.set_worker_id(wid);
-        req.set_lease_id(lease.lease_id());
-        req.set_job_id(lease.job_id());
-        req.set_frame(lease.frame());
-        for (const auto& b : lease.buckets()) req.add_buckets(b.index());
-        req.set_kind(scene ? v1::FAILURE_SCENE : v1::FAILURE_WORKER);
-        req.set_message(message);
-        v1::FailBucketResponse resp;
-        grpc::ClientContext ctx;
-        ctx.set_deadline(deadline(10.0));
-        im.stub->FailBucket(&ctx, req, &resp);
-      };
       if (!scenes || lease.frame() < 0 || lease.frame() >= (int)scenes->built.frames.size()) {
-        fail_all(scenes ? "frame index out of range" : err, scenes ? true : scene_error);
+        fail_lease(lease, scenes ? "frame index out of range" : err, scenes ? true : scene_error);
       } else {
-        const Scene& scene = *scenes->built.frames[lease.frame()];
-        const FrameSetup& setup = *scenes->setups[lease.frame()];
         std::string frame_key = lease.job_id() + "/" + std::to_string(lease.frame());
         std::shared_ptr<GridCache> grids;
         {
@@ -282,50 +293,75 @@ int Worker::run() {
           }
           grids = im.grids;
         }
-        std::atomic<bool> scene_failed{false};
-        std::string scene_msg;
-        std::mutex msg_mu;
-        arena.execute([&] {
-          tbb::parallel_for(0, lease.buckets_size(), [&](int i) {
+        // Each bucket is a task on the arena; the main loop leases more work as soon as few
+        // buckets are left in flight, so threads never wait for a lease round trip.
+        struct LeaseWork {
+          v1::Lease lease;
+          std::shared_ptr<const JobScenes> scenes;
+          std::shared_ptr<GridCache> grids;
+          std::atomic<int> remaining{0};
+          std::atomic<bool> failed{false};
+          std::mutex mu;
+          std::string message;
+        };
+        auto work = std::make_shared<LeaseWork>();
+        work->lease = lease;
+        work->scenes = scenes;
+        work->grids = grids;
+        work->remaining = lease.buckets_size();
+        for (int i = 0; i < lease.buckets_size(); ++i) {
+          ++inflight;
+          arena.enqueue([this, &im, &inflight, work, wid, i, fail_lease] {
+            const v1::Lease& l = work->lease;
+            bool skip;
             {
               std::lock_guard lock(im.mu);
-              if (im.cancelled_leases.count(lease.lease_id()) || scene_failed) return;
+              skip = im.cancelled_leases.count(l.lease_id()) || work->failed;
             }
-            const auto& b = lease.buckets(i);
-            PixelRect rect{b.x0(), b.y0(), b.x1(), b.y1()};
-            BucketContext ctx;
-            ctx.grids = grids.get();
-            Tile tile;
-            try {
-              tile = render_bucket(scene, setup, rect, ctx);
-            } catch (const std::exception& e) {
-              std::lock_guard lock(msg_mu);
-              scene_failed = true;
-              scene_msg = e.what();
-              return;
+            if (!skip) {
+              const auto& b = l.buckets(i);
+              PixelRect rect{b.x0(), b.y0(), b.x1(), b.y1()};
+              BucketContext ctx;
+              ctx.grids = work->grids.get();
+              try {
+                Tile tile = render_bucket(*work->scenes->built.frames[l.frame()],
+                                          *work->scenes->setups[l.frame()], rect, ctx);
+                auto req = std::make_unique<v1::CompleteBucketRequest>();
+                req->set_worker_id(wid);
+                req->set_lease_id(l.lease_id());
+                req->set_job_id(l.job_id());
+                req->set_frame(l.frame());
+                req->set_bucket(b.index());
+                req->set_tile(encode_tile(tile));
+                req->set_tile_digest(sha256_hex(req->tile()));
+                req->set_grids_shaded_again(static_cast<long long>(ctx.stats.grids_shaded_again));
+                im.outbox->push(std::move(req));  // sent by the outbox thread
+                ++stats_.buckets;
+                stats_.grids_shaded_again += static_cast<long long>(ctx.stats.grids_shaded_again);
+              } catch (const std::exception& e) {
+                std::lock_guard lock(work->mu);
+                work->failed = true;
+                work->message = e.what();
+              }
             }
-            auto req = std::make_unique<v1::CompleteBucketRequest>();
-            req->set_worker_id(wid);
-            req->set_lease_id(lease.lease_id());
-            req->set_job_id(lease.job_id());
-            req->set_frame(lease.frame());
-            req->set_bucket(b.index());
-            req->set_tile(encode_tile(tile));
-            req->set_tile_digest(sha256_hex(req->tile()));
-            req->set_grids_shaded_again(static_cast<long long>(ctx.stats.grids_shaded_again));
-            // Delivered by the sender thread, so rendering goes on during the round trip.
-            im.outbox->push(std::move(req));
-            ++stats_.buckets;
-            stats_.grids_shaded_again += static_cast<long long>(ctx.stats.grids_shaded_again);
+            if (--work->remaining == 0) {
+              if (work->failed) fail_lease(l, work->message, true);
+              std::lock_guard lock(im.mu);
+              im.active_leases.erase(l.lease_id());
+              im.cancelled_leases.erase(l.lease_id());
+            }
+            --inflight;
           });
-        });
-        if (scene_failed) fail_all(scene_msg, true);
+        }
+        continue;
       }
       std::lock_guard lock(im.mu);
       im.active_leases.erase(lease.lease_id());
       im.cancelled_leases.erase(lease.lease_id());
     }
   }
+  // Finish the buckets in hand (stop() was asked), then deliver their tiles.
+  while (inflight > 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   im.outbox->drain();  // deliver every rendered tile before leaving
   stop_heartbeat();
   return 0;
