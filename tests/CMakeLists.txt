@@ -14,6 +14,7 @@ set(REYES_UNIT_TESTS
   determinism_test
   shared_scenes_test
   bundle_test
+  motion_dof_test
 )
 include(GoogleTest)
 foreach(t ${REYES_UNIT_TESTS})

@@ -19,10 +19,10 @@ struct Expect {
 const std::vector<Expect> kScenes = {
     {"aqsis/archives/bike.rib", {"framebuffer"}},
     {"aqsis/cubescene.rib", {"displacement shader \"lumpy_sin\"", "surface shader \"default\""}},
-    {"aqsis/cubescene_dof.rib", {"DepthOfField is not supported yet"}},
-    {"aqsis/mb_noise_test.rib", {"motion blur is not supported yet"}},
-    {"aqsis/simpledeformation.rib", {"motion blur is not supported yet"}},
-    {"aqsis/motionblur/camera.rib", {"motion blur is not supported yet"}},
+    {"aqsis/cubescene_dof.rib", {"displacement shader \"lumpy_sin\""}},
+    {"aqsis/mb_noise_test.rib", {}},
+    {"aqsis/simpledeformation.rib", {}},
+    {"aqsis/motionblur/camera.rib", {}},
     {"aqsis/motionblur/deformation.rib", {"SubdivisionMesh is not supported yet", "Curves", "Points"}},
     {"aqsis/objectinstance/singlepolygon.rib", {}},
     {"aqsis/subdivision/creases.rib", {"SubdivisionMesh is not supported yet"}},
@@ -49,7 +49,11 @@ TEST_P(SharedScenes, RendersOrFailsClearly) {
     for (const auto& s : w) found = found || s.find(want) != std::string::npos;
     EXPECT_TRUE(found) << "no warning mentions " << want;
   }
-  for (const auto& s : w) EXPECT_NE(s.find(".rib:"), std::string::npos) << "warning without a location: " << s;
+  for (const auto& s : w) {
+    EXPECT_NE(s.find(".rib:"), std::string::npos) << "warning without a location: " << s;
+    EXPECT_EQ(s.find("motion blur is not supported"), std::string::npos) << s;
+    EXPECT_EQ(s.find("DepthOfField is not supported"), std::string::npos) << s;
+  }
   for (const auto& frame : r.frames) {
     // Render at a reduced size to keep the suite fast; the camera is rebuilt for it.
     Scene small = *frame;

@@ -54,11 +54,21 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
   const Camera& cam = scene.camera;
   const PixelRect region = bucket.grown(filter_apron(opt.filter));
   std::vector<uint32_t> cand = setup.candidates(region);
-  bool transparent = false;
-  for (uint32_t i : cand) transparent = transparent || scene.primitives[i].maybe_transparent;
+  bool transparent = false, moving = false;
+  for (uint32_t i : cand) {
+    transparent = transparent || scene.primitives[i].maybe_transparent;
+    moving = moving || scene.primitives[i].moves();
+  }
+  // Sample dimensions this bucket needs: time only if something here moves, lens only with
+  // depth of field.
+  SampleDims dims;
+  dims.time = moving && opt.shutter_close > opt.shutter_open;
+  dims.shutter_open = opt.shutter_open;
+  dims.shutter_close = opt.shutter_close;
+  dims.lens = cam.depth_of_field();
 
   SampleLayout layout{region, opt.xsamples, opt.ysamples};
-  SampleBuffer samples(layout, opt.jitter, setup.seed(), transparent, opt.limits);
+  SampleBuffer samples(layout, opt.jitter, setup.seed(), transparent, opt.limits, dims);
   BucketStats& st = ctx.stats;
   st.used_fragments = st.used_fragments || transparent;
 
@@ -94,6 +104,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
         shade_grid(scene, *prim.attrs, *fresh);
         project_grid(cam, *fresh);
+        if (prim.moves() && dims.time) dice_motion_keys(piece, d.nu, d.nv, cam, *fresh);
         if (ctx.grids && ctx.grids->insert(key, fresh)) ++st.grids_shaded_again;
         shaded = std::move(fresh);
       }
@@ -104,7 +115,13 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
       io.perspective = cam.perspective();
       io.near_clip = cam.near_clip();
       io.far_clip = cam.far_clip();
-      samples.insert(*shaded, io);
+      if (dims.lens) {
+        io.coc_x = cam.coc_x();
+        io.coc_y = cam.coc_y();
+        io.inv_focal_distance = cam.inv_focal_distance();
+      }
+      if (dims.lens || shaded->raster_keys.size() > 1) samples.insert_blurred(*shaded, io);
+      else samples.insert(*shaded, io);
     }
   }
   samples.resolve();

@@ -27,6 +27,22 @@ void repair_normals(Grid& g) {
 
 }  // namespace
 
+void dice_motion_keys(const Piece& piece, int nu, int nv, const Camera& camera, Grid& g) {
+  const ScenePrimitive& prim = *piece.prim;
+  g.raster_keys.assign(prim.keys.size(), {});
+  g.raster_keys[0] = g.raster;
+  g.key_times = prim.times;
+  SurfaceSamples s;
+  for (size_t k = 1; k < prim.keys.size(); ++k) {
+    prim.keys[k]->eval(piece.range, nu, nv, s);
+    auto& out = g.raster_keys[k];
+    out.resize(s.P.size());
+    for (size_t i = 0; i < s.P.size(); ++i)
+      out[i] = (camera.perspective() && !(s.P[i].z > 0.0f)) ? Vec3(NAN)
+                                                             : Vec3(camera.raster_from_camera(DVec3(s.P[i])));
+  }
+}
+
 void dice(const Piece& piece, int nu, int nv, Grid& g) {
   const Shape& shape = *piece.prim->shape;
   const Attributes& attrs = *piece.prim->attrs;

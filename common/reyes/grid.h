@@ -47,6 +47,9 @@ struct Grid {
   std::vector<Color> Ci, Oi;
   // Raster-space positions (x, y) and depth (z), filled after shading.
   std::vector<Vec3> raster;
+  // Motion: raster positions at each time key (raster_keys[0] == raster); empty if static.
+  std::vector<std::vector<Vec3>> raster_keys;
+  std::vector<float> key_times;
 };
 
 }  // namespace reyes

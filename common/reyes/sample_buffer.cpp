@@ -27,8 +27,78 @@ void sample_positions(const SampleLayout& L, bool jitter, uint32_t seed, std::ve
     }
 }
 
+namespace {
+
+// A permutation of 0..n-1 from (seed, pixel, dimension): Fisher-Yates with hashed choices.
+void permutation(uint32_t seed, int px, int py, uint32_t dim, int n, int* out) {
+  for (int i = 0; i < n; ++i) out[i] = i;
+  for (int i = n - 1; i > 0; --i) {
+    uint32_t h = sample_hash(seed, px, py, static_cast<uint32_t>(i), dim);
+    int j = static_cast<int>(h % static_cast<uint32_t>(i + 1));
+    std::swap(out[i], out[j]);
+  }
+}
+
+// Shirley-Chiu concentric map of the unit square onto the unit disk (keeps strata compact).
+void concentric_disk(float a, float b, float& x, float& y) {
+  float u = 2.0f * a - 1.0f, v = 2.0f * b - 1.0f;
+  if (u == 0.0f && v == 0.0f) {
+    x = y = 0.0f;
+    return;
+  }
+  constexpr float kQuarterPi = 0.78539816339744830962f;
+  float r, phi;
+  if (std::abs(u) > std::abs(v)) {
+    r = u;
+    phi = kQuarterPi * (v / u);
+  } else {
+    r = v;
+    phi = 2.0f * kQuarterPi - kQuarterPi * (u / v);
+  }
+  x = r * std::cos(phi);
+  y = r * std::sin(phi);
+}
+
+}  // namespace
+
+void sample_times(const SampleLayout& L, uint32_t seed, double open, double close, std::vector<float>& t,
+                  std::vector<uint16_t>& by_stratum) {
+  t.resize(L.count());
+  by_stratum.resize(L.count());
+  const int S = L.per_pixel();
+  std::vector<int> perm(S);
+  for (int py = L.region.y0; py < L.region.y1; ++py)
+    for (int px = L.region.x0; px < L.region.x1; ++px) {
+      permutation(seed, px, py, 10, S, perm.data());
+      size_t base = L.pixel_base(px, py);
+      for (int k = 0; k < S; ++k) {
+        float j = to_unit_float(sample_hash(seed, px, py, k, 2));
+        t[base + k] = static_cast<float>(open + (close - open) * ((perm[k] + j) / S));
+        by_stratum[base + perm[k]] = static_cast<uint16_t>(k);
+      }
+    }
+}
+
+void sample_lens(const SampleLayout& L, uint32_t seed, std::vector<float>& lu, std::vector<float>& lv) {
+  lu.resize(L.count());
+  lv.resize(L.count());
+  const int S = L.per_pixel();
+  std::vector<int> perm(S);
+  for (int py = L.region.y0; py < L.region.y1; ++py)
+    for (int px = L.region.x0; px < L.region.x1; ++px) {
+      permutation(seed, px, py, 11, S, perm.data());
+      size_t base = L.pixel_base(px, py);
+      for (int k = 0; k < S; ++k) {
+        int cell = perm[k], cx = cell % L.xs, cy = cell / L.xs;
+        float a = (cx + to_unit_float(sample_hash(seed, px, py, k, 3))) / L.xs;
+        float b = (cy + to_unit_float(sample_hash(seed, px, py, k, 4))) / L.ys;
+        concentric_disk(a, b, lu[base + k], lv[base + k]);
+      }
+    }
+}
+
 SampleBuffer::SampleBuffer(const SampleLayout& layout, bool jitter, uint32_t seed,
-                           bool use_fragments, const Limits& limits)
+                           bool use_fragments, const Limits& limits, const SampleDims& dims)
     : layout_(layout), use_fragments_(use_fragments), limits_(limits) {
   const size_t n = layout.count();
   size_t bytes = n * (2 * sizeof(float) + sizeof(float) + 2 * sizeof(Color)) +
@@ -39,6 +109,10 @@ SampleBuffer::SampleBuffer(const SampleLayout& layout, bool jitter, uint32_t see
                      std::to_string(limits.max_bucket_bytes >> 20) +
                      " MiB); use smaller buckets or fewer PixelSamples");
   sample_positions(layout, jitter, seed, x_, y_);
+  if (dims.time) sample_times(layout, seed, dims.shutter_open, dims.shutter_close, t_, by_stratum_);
+  shutter_open_ = dims.shutter_open;
+  shutter_close_ = dims.shutter_close;
+  if (dims.lens) sample_lens(layout, seed, lu_, lv_);
   depth_.assign(n, std::numeric_limits<float>::infinity());
   color_.assign(n, Color(0.0f));
   alpha_.assign(n, Color(0.0f));
@@ -102,6 +176,24 @@ struct Edge {
   double canonical(double px, double py) const { return dx * (py - ay) - dy * (px - ax); }
 };
 
+// Inside an edge: on the same side as the opposite vertex (whose value is `ref`); a sample
+// exactly on the edge belongs to the side where the canonical edge function is positive.
+inline bool claims(double e, double ref) { return e * ref > 0.0 || (e == 0.0 && ref > 0.0); }
+
+// Point-in-triangle with barycentric weights (l0, l1, l2), for one sample at a time.
+inline bool covers(const Vec3& v0, const Vec3& v1, const Vec3& v2, float sx, float sy, float& l0,
+                   float& l1, float& l2) {
+  const Edge E01(v0.x, v0.y, v1.x, v1.y), E12(v1.x, v1.y, v2.x, v2.y), E20(v2.x, v2.y, v0.x, v0.y);
+  const double r01 = E01.canonical(v2.x, v2.y), r12 = E12.canonical(v0.x, v0.y), r20 = E20.canonical(v1.x, v1.y);
+  if (r01 == 0.0 || r12 == 0.0 || r20 == 0.0) return false;
+  const double e01 = E01.canonical(sx, sy), e12 = E12.canonical(sx, sy), e20 = E20.canonical(sx, sy);
+  if (!claims(e01, r01) || !claims(e12, r12) || !claims(e20, r20)) return false;
+  l2 = static_cast<float>(e01 / r01);
+  l0 = static_cast<float>(e12 / r12);
+  l1 = 1.0f - l0 - l2;
+  return true;
+}
+
 }  // namespace
 
 void SampleBuffer::insert(const Grid& g, const InsertOptions& opt) {
@@ -157,10 +249,7 @@ void SampleBuffer::insert(const Grid& g, const InsertOptions& opt) {
               const double e01 = E01.canonical(sx, sy);
               const double e12 = E12.canonical(sx, sy);
               const double e20 = E20.canonical(sx, sy);
-              // Inside: same side as the opposite vertex; on the edge, the side where the
-              // canonical edge function is positive takes the sample.
-              auto in = [](double e, double ref) { return e * ref > 0.0 || (e == 0.0 && ref > 0.0); };
-              if (!in(e01, e01_2) || !in(e12, e12_0) || !in(e20, e20_1)) continue;
+              if (!claims(e01, e01_2) || !claims(e12, e12_0) || !claims(e20, e20_1)) continue;
               const float l2 = static_cast<float>(e01 * inv01), l0 = static_cast<float>(e12 * inv12);
               const float l1 = 1.0f - l0 - l2;
               const float z = l0 * v0.z + l1 * v1.z + l2 * v2.z;
@@ -174,6 +263,136 @@ void SampleBuffer::insert(const Grid& g, const InsertOptions& opt) {
               }
             }
           }
+      }
+    }
+}
+
+void SampleBuffer::insert_blurred(const Grid& g, const InsertOptions& opt) {
+  const int w = g.nu + 1;
+  const PixelRect& R = layout_.region;
+  const int S = layout_.per_pixel();
+  const size_t K = std::max<size_t>(1, g.raster_keys.size());
+  const bool moving = K > 1 && !t_.empty();
+  const bool lens = opt.coc_x != 0.0f && !lu_.empty();
+  auto key = [&](size_t k) -> const std::vector<Vec3>& { return K > 1 ? g.raster_keys[k] : g.raster; };
+  // Where a vertex is at time t (linear between time keys) and through lens point (lu, lv).
+  auto vertex_at = [&](int v, size_t seg, float f, float lu, float lv) {
+    Vec3 p = moving ? key(seg)[v] + f * (key(seg + 1)[v] - key(seg)[v]) : g.raster[v];
+    if (lens) {
+      float c = opt.inv_focal_distance - 1.0f / p.z;
+      p.x += opt.coc_x * lu * c;
+      p.y += opt.coc_y * lv * c;
+    }
+    return p;
+  };
+  for (int j = 0; j < g.nv; ++j)
+    for (int i = 0; i < g.nu; ++i) {
+      const int idx[4] = {j * w + i, j * w + i + 1, (j + 1) * w + i, (j + 1) * w + i + 1};
+      // Unblurred box over the motion, and the range of the lens factor (1/fd - 1/z).
+      float x0 = 1e30f, x1 = -1e30f, y0 = 1e30f, y1 = -1e30f, zmin = 1e30f, zmax = -1e30f;
+      float kmin = 1e30f, kmax = -1e30f;
+      bool finite = true;
+      for (size_t k = 0; k < K; ++k)
+        for (int v : idx) {
+          const Vec3& p = key(k)[v];
+          if (!is_finite(p)) finite = false;
+          x0 = std::min(x0, p.x), x1 = std::max(x1, p.x);
+          y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+          zmin = std::min(zmin, p.z), zmax = std::max(zmax, p.z);
+          const float c = opt.inv_focal_distance - 1.0f / p.z;
+          kmin = std::min(kmin, c), kmax = std::max(kmax, c);
+        }
+      if (!finite || zmax < opt.near_clip || zmin > opt.far_clip) continue;
+      // The lens moves points by at most this much (the circle of confusion).
+      const float kabs = lens ? std::max(std::abs(kmin), std::abs(kmax)) : 0.0f;
+      const float pad_x = std::abs(opt.coc_x) * kabs + (lens ? 1e-3f : 0.0f);
+      const float pad_y = std::abs(opt.coc_y) * kabs + (lens ? 1e-3f : 0.0f);
+      const float ux0 = x0, ux1 = x1, uy0 = y0, uy1 = y1;
+      x0 -= pad_x, x1 += pad_x, y0 -= pad_y, y1 += pad_y;
+      if (x1 < R.x0 || y1 < R.y0 || x0 >= R.x1 || y0 >= R.y1) continue;
+      if (opt.backface_cull) {
+        Vec3 n = glm::cross(g.P[idx[3]] - g.P[idx[0]], g.P[idx[2]] - g.P[idx[1]]);
+        if (glm::dot(n, g.Ng[idx[0]]) < 0) n = -n;
+        const Vec3 view = opt.perspective ? g.P[idx[0]] : Vec3(0.0f, 0.0f, 1.0f);
+        if (glm::dot(n, view) > 0) continue;  // facing is judged at shutter open
+      }
+      ++stats_.micropolygons;
+      // Slice the shutter so each slice only visits the pixels the micropolygon crosses
+      // during it: the samples of time stratum m lie in [m, m+1) / S of the shutter.
+      const float moved = std::max(ux1 - ux0, uy1 - uy0);
+      const int slices = moving ? std::clamp(static_cast<int>(std::ceil(moved)), 1, S) : 1;
+      for (int q = 0; q < slices; ++q) {
+        const int m0 = q * S / slices, m1 = (q + 1) * S / slices;
+        float sx0 = ux0, sx1 = ux1, sy0 = uy0, sy1 = uy1;  // unblurred box of this slice
+        if (moving && slices > 1) {
+          const double span = shutter_close_ - shutter_open_;
+          const float ta = static_cast<float>(shutter_open_ + span * m0 / S);
+          const float tb = static_cast<float>(shutter_open_ + span * m1 / S);
+          sx0 = sy0 = 1e30f;
+          sx1 = sy1 = -1e30f;
+          auto add_time = [&](float t) {
+            size_t seg = 0;
+            while (seg + 2 < K && t > g.key_times[seg + 1]) ++seg;
+            const float t0 = g.key_times[seg], t1 = g.key_times[seg + 1];
+            const float f = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0f, 1.0f) : 0.0f;
+            for (int v : idx) {
+              Vec3 p = key(seg)[v] + f * (key(seg + 1)[v] - key(seg)[v]);
+              sx0 = std::min(sx0, p.x), sx1 = std::max(sx1, p.x);
+              sy0 = std::min(sy0, p.y), sy1 = std::max(sy1, p.y);
+            }
+          };
+          add_time(ta);
+          add_time(tb);
+          for (size_t k = 1; k + 1 < K; ++k)
+            if (g.key_times[k] > ta && g.key_times[k] < tb) add_time(g.key_times[k]);
+          // Float rounding of the time interpolation: keep a hair of margin.
+          sx0 -= 1e-3f, sy0 -= 1e-3f, sx1 += 1e-3f, sy1 += 1e-3f;
+        }
+      const int px0 = std::max(R.x0, static_cast<int>(std::floor(sx0 - pad_x)));
+      const int px1 = std::min(R.x1 - 1, static_cast<int>(std::floor(sx1 + pad_x)));
+      const int py0 = std::max(R.y0, static_cast<int>(std::floor(sy0 - pad_y)));
+      const int py1 = std::min(R.y1 - 1, static_cast<int>(std::floor(sy1 + pad_y)));
+      for (int py = py0; py <= py1; ++py)
+        for (int px = px0; px <= px1; ++px) {
+          const size_t base = layout_.pixel_base(px, py);
+          for (int m = (moving ? m0 : 0); m < (moving ? m1 : S); ++m) {
+            const size_t si = base + (moving ? by_stratum_[base + m] : m);
+            size_t seg = 0;
+            float f = 0.0f;
+            if (moving) {
+              const float t = t_[si];
+              while (seg + 2 < K && t > g.key_times[seg + 1]) ++seg;
+              const float t0 = g.key_times[seg], t1 = g.key_times[seg + 1];
+              f = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0f, 1.0f) : 0.0f;
+            }
+            const float lu = lens ? lu_[si] : 0.0f, lv = lens ? lv_[si] : 0.0f;
+            if (lens) {
+              // Quick reject: where this lens position can move the slice's box.
+              const float ax = opt.coc_x * lu, ay = opt.coc_y * lv;
+              const float dx0 = std::min(ax * kmin, ax * kmax), dx1 = std::max(ax * kmin, ax * kmax);
+              const float dy0 = std::min(ay * kmin, ay * kmax), dy1 = std::max(ay * kmin, ay * kmax);
+              if (x_[si] < sx0 + dx0 - 1e-3f || x_[si] > sx1 + dx1 + 1e-3f || y_[si] < sy0 + dy0 - 1e-3f ||
+                  y_[si] > sy1 + dy1 + 1e-3f)
+                continue;
+            }
+            Vec3 q[4];
+            for (int c = 0; c < 4; ++c) q[c] = vertex_at(idx[c], seg, f, lu, lv);
+            const int tris[2][3] = {{0, 1, 3}, {0, 3, 2}};
+            for (const auto& t : tris) {
+              float l0, l1, l2;
+              if (!covers(q[t[0]], q[t[1]], q[t[2]], x_[si], y_[si], l0, l1, l2)) continue;
+              const float z = l0 * q[t[0]].z + l1 * q[t[1]].z + l2 * q[t[2]].z;
+              if (z < opt.near_clip || z > opt.far_clip) break;
+              const int a = idx[t[0]], b = idx[t[1]], c = idx[t[2]];
+              if (opt.smooth)
+                write(si, z, blend(g.Ci[a], g.Ci[b], g.Ci[c], l0, l1, l2), blend(g.Oi[a], g.Oi[b], g.Oi[c], l0, l1, l2),
+                      opt.matte);
+              else
+                write(si, z, g.Ci[idx[0]], g.Oi[idx[0]], opt.matte);
+              break;  // the two triangles of a micropolygon do not overlap
+            }
+          }
+        }
       }
     }
 }

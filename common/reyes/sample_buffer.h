@@ -22,9 +22,23 @@ struct SampleLayout {
   }
 };
 
+// Which sample dimensions a bucket needs beyond (x, y): time only where something moves,
+// lens position only with depth of field.
+struct SampleDims {
+  bool time = false, lens = false;
+  double shutter_open = 0, shutter_close = 0;
+};
+
 // Sample positions in raster space: stratified, jittered per (seed, pixel, sample index).
 void sample_positions(const SampleLayout& layout, bool jitter, uint32_t seed,
                       std::vector<float>& x, std::vector<float>& y);
+// Times and lens positions, each stratified over the pixel's samples and decorrelated from
+// (x, y) and from each other by hashed permutations of the strata (per pixel).
+// by_stratum[pixel base + m] is the index of the pixel's sample in time stratum m.
+void sample_times(const SampleLayout& layout, uint32_t seed, double open, double close,
+                  std::vector<float>& t, std::vector<uint16_t>& by_stratum);
+void sample_lens(const SampleLayout& layout, uint32_t seed, std::vector<float>& lu,
+                 std::vector<float>& lv);
 
 struct HiderStats {
   uint64_t micropolygons = 0;
@@ -35,14 +49,19 @@ struct HiderStats {
 class SampleBuffer {
  public:
   SampleBuffer(const SampleLayout& layout, bool jitter, uint32_t seed, bool use_fragments,
-               const Limits& limits);
+               const Limits& limits, const SampleDims& dims = {});
 
   // Rasterizes every micropolygon of a shaded grid whose raster positions are filled.
   struct InsertOptions {
     bool matte = false, smooth = true, backface_cull = false, perspective = true;
     double near_clip = 0, far_clip = 1e30;
+    // Thin lens (see Camera): zero coc means no depth of field.
+    float coc_x = 0, coc_y = 0, inv_focal_distance = 0;
   };
   void insert(const Grid& grid, const InsertOptions& opt);
+  // For grids that move (grid.raster_keys) or are seen through a lens: each sample sees the
+  // micropolygon where it is at the sample's time and lens position.
+  void insert_blurred(const Grid& grid, const InsertOptions& opt);
   // Composites fragment lists; after this, color/alpha/depth hold the final sample values.
   void resolve();
 
@@ -70,6 +89,9 @@ class SampleBuffer {
   bool use_fragments_;
   Limits limits_;
   std::vector<float> x_, y_;
+  std::vector<float> t_, lu_, lv_;  // only where the bucket needs them
+  std::vector<uint16_t> by_stratum_;  // samples of a pixel in time order
+  double shutter_open_ = 0, shutter_close_ = 0;
   std::vector<float> depth_;
   std::vector<Color> color_, alpha_;
   // A-buffer: per-sample singly linked lists in one pool.

@@ -29,6 +29,28 @@ void raster_lengths(const Piece& piece, const Camera& camera, double& lu, double
   if (!std::isfinite(lv)) lv = 1e30;
 }
 
+// GeometricApproximation "motionfactor" and "focusfactor": a piece blurred over many pixels
+// is shaded coarser, by factor * (blur in pixels) / 16, never finer than its ShadingRate.
+double blur_rate_scale(const Piece& piece, const Box3& b, const Camera& camera) {
+  const Attributes& a = *piece.prim->attrs;
+  double scale = 1.0;
+  if (a.motion_factor > 0 && piece.prim->moves()) {
+    SurfaceSamples s0, s1;
+    piece.prim->keys.front()->eval(piece.range, 2, 2, s0);
+    piece.prim->keys.back()->eval(piece.range, 2, 2, s1);
+    double moved = 0;
+    for (size_t i = 0; i < s0.P.size(); ++i)
+      moved = std::max(moved, glm::length(glm::dvec2(camera.raster_from_camera(DVec3(s1.P[i]))) -
+                                          glm::dvec2(camera.raster_from_camera(DVec3(s0.P[i])))));
+    if (std::isfinite(moved)) scale = std::max(scale, a.motion_factor * moved / 16.0);
+  }
+  if (a.focus_factor > 0 && camera.depth_of_field()) {
+    double coc = 2.0 * std::min(camera.coc_radius(b.lo.z), camera.coc_radius(b.hi.z));
+    if (std::isfinite(coc)) scale = std::max(scale, a.focus_factor * coc / 16.0);
+  }
+  return scale;
+}
+
 TessAction split_longer(const Piece& p, double lu, double lv) {
   if (lu == lv) return (p.range.u1 - p.range.u0) >= (p.range.v1 - p.range.v0) ? TessAction::SplitU : TessAction::SplitV;
   return lu > lv ? TessAction::SplitU : TessAction::SplitV;
@@ -57,7 +79,8 @@ TessDecision decide(const Piece& piece, const Box3& b, const Camera& camera, con
   }
   double lu, lv;
   raster_lengths(piece, camera, lu, lv);
-  const double side = std::sqrt(std::max(1e-6f, piece.prim->attrs->shading_rate));
+  const double rate = std::max(1e-6, double(piece.prim->attrs->shading_rate) * blur_rate_scale(piece, b, camera));
+  const double side = std::sqrt(rate);
   double nu = std::max(1.0, std::ceil(lu / side)), nv = std::max(1.0, std::ceil(lv / side));
   const double cap = limits.gridsize;
   if (nu * nv <= cap) {

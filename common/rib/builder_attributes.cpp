@@ -224,17 +224,4 @@ void SceneBuilder::Basis(const RibRequest& req) {
   a.vbasis = v;
 }
 
-void SceneBuilder::MotionBegin(const RibRequest& req) {
-  diag_.warn_once("motion", req.loc.str() +
-                                ": motion blur is not supported yet; MotionBegin blocks use "
-                                "their first time sample");
-  st_->in_motion = true;
-  st_->motion_requests = 0;
-}
-
-void SceneBuilder::MotionEnd(const RibRequest& req) {
-  if (!st_->in_motion) throw SceneError(req.loc, req.name, "without a matching MotionBegin");
-  st_->in_motion = false;
-}
-
 }  // namespace reyes

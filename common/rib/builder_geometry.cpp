@@ -25,6 +25,10 @@ std::vector<int> int_array(const RibRequest& req, size_t index, const char* what
 }  // namespace
 
 void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes, const RibRequest& req) {
+  if (st_->capture) {  // a time sample of a moving primitive: motion_geometry combines them
+    st_->capture->insert(st_->capture->end(), shapes.begin(), shapes.end());
+    return;
+  }
   const auto& gs = st_->top();
   bool flip = gs.attrs->orientation_inside != (glm::determinant(gs.ctm) < 0);
   std::shared_ptr<const Attributes> attrs = gs.attrs;

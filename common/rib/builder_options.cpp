@@ -254,6 +254,8 @@ void SceneBuilder::WorldBegin(const RibRequest& req) {
   if (st_->in_world) throw SceneError(req.loc, req.name, "nested WorldBegin");
   st_->in_world = true;
   st_->camera_from_world = st_->top().ctm;
+  st_->camera_from_world_keys = st_->top().ctm_keys;  // a moving camera
+  st_->camera_times = st_->top().ctm_times;
   st_->coordsys["world"] = st_->camera_from_world;
   st_->coordsys["camera"] = Mat4(1.0);
   st_->blocks.push_back(State::Block::World);

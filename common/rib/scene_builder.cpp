@@ -80,7 +80,7 @@ const std::map<std::string, SceneBuilder::Handler>& SceneBuilder::handlers() {
       {"ErrorHandler", &SceneBuilder::ErrorHandler},
       {"Declare", &SceneBuilder::Declare},
       {"version", &SceneBuilder::Ignored},
-      {"Shutter", &SceneBuilder::Ignored},
+      {"Shutter", &SceneBuilder::Shutter},
       {"ArchiveRecord", &SceneBuilder::Ignored},
       {"Identity", &SceneBuilder::Identity},
       {"Transform", &SceneBuilder::Transform},
@@ -133,8 +133,8 @@ const std::map<std::string, SceneBuilder::Handler>& SceneBuilder::handlers() {
       {"ArchiveEnd", &SceneBuilder::ArchiveEnd},
       {"ReadArchive", &SceneBuilder::ReadArchive},
       // Known RenderMan requests that later work will implement: a warning, once each.
-      {"DepthOfField", &SceneBuilder::Unsupported},
-      {"GeometricApproximation", &SceneBuilder::Unsupported},
+      {"DepthOfField", &SceneBuilder::DepthOfField},
+      {"GeometricApproximation", &SceneBuilder::GeometricApproximation},
       {"PixelVariance", &SceneBuilder::Unsupported},
       {"Imager", &SceneBuilder::Unsupported},
       {"ColorSamples", &SceneBuilder::Unsupported},
@@ -207,8 +207,8 @@ void SceneBuilder::request(const RibRequest& req) {
     return;
   }
   if (st_->in_motion && req.name != "MotionEnd") {
-    // Only the first time sample of a motion block is used until motion blur exists.
-    if (st_->motion_requests++ > 0) return;
+    st_->motion_block.push_back(req);  // applied, one per time, at MotionEnd
+    return;
   }
   try {
     dispatch(req);
@@ -219,7 +219,33 @@ void SceneBuilder::request(const RibRequest& req) {
   }
 }
 
+namespace {
+bool is_transform_request(const std::string& n) {
+  return n == "Translate" || n == "Rotate" || n == "Scale" || n == "Skew" || n == "ConcatTransform" ||
+         n == "Transform" || n == "Identity" || n == "Perspective" || n == "CoordSysTransform";
+}
+bool is_geometry_request(const std::string& n) {
+  return n == "Sphere" || n == "Cone" || n == "Cylinder" || n == "Hyperboloid" || n == "Paraboloid" ||
+         n == "Disk" || n == "Torus" || n == "Polygon" || n == "GeneralPolygon" || n == "PointsPolygons" ||
+         n == "PointsGeneralPolygons" || n == "Patch" || n == "PatchMesh";
+}
+}  // namespace
+
 void SceneBuilder::dispatch(const RibRequest& req) {
+  auto& gs = st_->top();
+  if (!gs.ctm_keys.empty() && is_transform_request(req.name)) {
+    // A static transform under a moving one applies at every time key.
+    motion_transform(std::vector<RibRequest>(gs.ctm_keys.size(), req), gs.ctm_times);
+    return;
+  }
+  if (!gs.ctm_keys.empty() && is_geometry_request(req.name)) {
+    motion_geometry(std::vector<RibRequest>(gs.ctm_keys.size(), req), gs.ctm_times, gs.ctm_keys);
+    return;
+  }
+  invoke(req);
+}
+
+void SceneBuilder::invoke(const RibRequest& req) {
   const auto& table = handlers();
   auto it = table.find(req.name);
   if (it == table.end()) {

@@ -44,6 +44,11 @@ class SceneBuilder : public RibTarget {
   using Handler = void (SceneBuilder::*)(const RibRequest&);
   static const std::map<std::string, Handler>& handlers();
   void dispatch(const RibRequest& req);
+  void invoke(const RibRequest& req);  // the handler alone, no motion handling
+  // Runs `reqs[k]` with the transform of time key k, capturing shapes; adds moving primitives.
+  void motion_geometry(const std::vector<RibRequest>& reqs, const std::vector<float>& times,
+                       const std::vector<Mat4>& ctms);
+  void motion_transform(const std::vector<RibRequest>& reqs, const std::vector<float>& times);
   void record_error(const std::string& message);
 
   // Options, camera and frames.
@@ -100,6 +105,9 @@ class SceneBuilder : public RibTarget {
   void Basis(const RibRequest&);
   void MotionBegin(const RibRequest&);
   void MotionEnd(const RibRequest&);
+  void Shutter(const RibRequest&);
+  void DepthOfField(const RibRequest&);
+  void GeometricApproximation(const RibRequest&);
   // Geometry (builder_geometry.cpp).
   void Quadric(const RibRequest&);
   void Polygon(const RibRequest&);

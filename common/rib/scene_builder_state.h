@@ -1,6 +1,7 @@
 #pragma once
 // The graphics state of the scene builder (private to the builder's .cpp files).
 #include <map>
+#include <set>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,9 @@ struct SceneBuilder::State {
   struct GraphicsState {
     std::shared_ptr<Attributes> attrs;  // copy-on-write: shared with primitives made so far
     Mat4 ctm{1.0};                      // camera_from_object (world_from_... before WorldBegin)
+    // A moving transform: ctm at each time key (ctm_keys[0] == ctm); empty when static.
+    std::vector<Mat4> ctm_keys;
+    std::vector<float> ctm_times;
   };
   enum class Block { Frame, World, Attribute, Transform, Object, Archive };
 
@@ -42,9 +46,14 @@ struct SceneBuilder::State {
   int archive_depth = 0;
   std::vector<std::filesystem::path> file_stack;
 
-  // MotionBegin/End: only the first time sample is used until motion blur exists.
+  // MotionBegin/End: the block's requests, one per time, applied at MotionEnd.
   bool in_motion = false;
-  int motion_requests = 0;
+  std::vector<float> motion_times;
+  std::vector<RibRequest> motion_block;
+  std::vector<Mat4> camera_from_world_keys;  // a moving camera
+  std::vector<float> camera_times;
+  // While set, geometry handlers hand their shapes here instead of adding primitives.
+  std::vector<std::shared_ptr<Shape>>* capture = nullptr;
 
   ErrorPolicy policy = ErrorPolicy::Abort;
   std::vector<std::string> errors;

@@ -36,6 +36,8 @@ struct Attributes {
   std::vector<int> lights;          // indices into Scene::lights that are on
   Basis ubasis, vbasis;
   std::string identifier;  // Attribute "identifier" "name"
+  // GeometricApproximation: coarser dicing where blur hides detail (0 = off).
+  float motion_factor = 0.0f, focus_factor = 0.0f;
 
   bool maybe_transparent() const { return opacity != Color(1.0f); }
 };

@@ -26,6 +26,14 @@ Camera::Camera(const Options& opt) {
   bx_ = -l * opt.xres / (r - l);
   ay_ = -scale * opt.yres / (t - b);
   by_ = t * opt.yres / (t - b);
+  if (perspective_ && opt.depth_of_field()) {
+    // Aperture radius = focal length / (2 f-stop), in camera units.
+    double R = opt.focal_length / (2.0 * opt.fstop);
+    lens_ = true;
+    coc_x_ = ax_ * R;
+    coc_y_ = ay_ * R;
+    inv_fd_ = 1.0 / opt.focal_distance;
+  }
   near_ = opt.near_clip;
   far_ = opt.far_clip;
   // RISpec: pixels from ceil(xres*xmin) to ceil(xres*xmax)-1.
@@ -41,6 +49,7 @@ Box3 Camera::raster_bound(const Box3& cb) const {
     DVec3 p((i & 1) ? cb.hi.x : cb.lo.x, (i & 2) ? cb.hi.y : cb.lo.y, (i & 4) ? cb.hi.z : cb.lo.z);
     out.extend(raster_from_camera(p));
   }
+  if (lens_) out.pad(std::max(coc_radius(cb.lo.z), coc_radius(cb.hi.z)));
   return out;
 }
 

@@ -26,14 +26,28 @@ class Camera {
   double near_clip() const { return near_; }
   double far_clip() const { return far_; }
   // Raster-space box of a camera-space box; only valid when the box is in front of the
-  // eye plane under perspective (lo.z > 0).
+  // eye plane under perspective (lo.z > 0). With depth of field it is grown by the circle
+  // of confusion at the box's nearest and farthest depth.
   Box3 raster_bound(const Box3& camera_box) const;
+
+  // Thin lens: a point at depth z seen through lens position (lu, lv) (unit disk) moves by
+  // (coc_x * lu, coc_y * lv) * (1/focaldistance - 1/z) raster pixels.
+  bool depth_of_field() const { return lens_ && perspective_; }
+  float coc_x() const { return static_cast<float>(coc_x_); }
+  float coc_y() const { return static_cast<float>(coc_y_); }
+  float inv_focal_distance() const { return static_cast<float>(inv_fd_); }
+  // Radius in raster pixels of the circle of confusion at depth z.
+  double coc_radius(double z) const {
+    return lens_ ? std::max(std::abs(coc_x_), std::abs(coc_y_)) * std::abs(inv_fd_ - 1.0 / z) : 0.0;
+  }
 
  private:
   bool perspective_ = false;
   double ax_ = 1, bx_ = 0, ay_ = 1, by_ = 0;
   double near_ = 1e-10, far_ = 1e30;
   PixelRect image_rect_;
+  bool lens_ = false;
+  double coc_x_ = 0, coc_y_ = 0, inv_fd_ = 0;
 };
 
 }  // namespace reyes

@@ -65,6 +65,10 @@ struct Options {
   std::vector<DisplaySpec> displays;
   Limits limits;
   int frame_number = 0;
+  double shutter_open = 0.0, shutter_close = 0.0;  // Shutter
+  // DepthOfField fstop focallength focaldistance; fstop 0 (the default) means a pinhole.
+  double fstop = 0.0, focal_length = 0.0, focal_distance = 0.0;
+  bool depth_of_field() const { return fstop > 0.0 && focal_length > 0.0 && focal_distance > 0.0; }
 };
 
 }  // namespace reyes

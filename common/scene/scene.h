@@ -13,7 +13,11 @@
 namespace reyes {
 
 struct ScenePrimitive {
-  std::shared_ptr<const Shape> shape;
+  std::shared_ptr<const Shape> shape;  // at shutter open (the first time key)
+  // Motion: the same shape at each time key (keys[0] == shape); empty when it does not move.
+  std::vector<std::shared_ptr<const Shape>> keys;
+  std::vector<float> times;
+  bool moves() const { return keys.size() > 1; }
   std::shared_ptr<const Attributes> attrs;
   // Whether any sample of this primitive can be less than fully opaque (A-buffer needed).
   bool maybe_transparent = false;

@@ -1,0 +1,150 @@
+// SceneBuilder: motion blur (MotionBegin/End around transforms and primitives, and the
+// transforms that move under them), Shutter, DepthOfField and GeometricApproximation.
+#include "common/rib/scene_builder.h"
+#include "common/rib/scene_builder_state.h"
+
+namespace reyes {
+
+void SceneBuilder::MotionBegin(const RibRequest& req) {
+  if (st_->in_motion) throw SceneError(req.loc, req.name, "nested MotionBegin");
+  std::vector<float> times;
+  for (const auto& a : req.args)
+    for (double t : a.as_numbers()) times.push_back(static_cast<float>(t));
+  if (times.empty()) throw SceneError(req.loc, req.name, "no times given");
+  for (size_t i = 1; i < times.size(); ++i)
+    if (!(times[i] > times[i - 1])) throw SceneError(req.loc, req.name, "times must increase");
+  st_->in_motion = true;
+  st_->motion_times = times;
+  st_->motion_block.clear();
+}
+
+void SceneBuilder::MotionEnd(const RibRequest& req) {
+  if (!st_->in_motion) throw SceneError(req.loc, req.name, "without a matching MotionBegin");
+  st_->in_motion = false;
+  std::vector<RibRequest> block = std::move(st_->motion_block);
+  std::vector<float> times = std::move(st_->motion_times);
+  st_->motion_block.clear();
+  if (block.empty()) return;
+  if (block.size() != times.size())
+    throw SceneError(block[0].loc, "MotionBegin", "gives " + std::to_string(times.size()) +
+                                                      " times but the block holds " +
+                                                      std::to_string(block.size()) + " requests");
+  for (const auto& r : block)
+    if (r.name != block[0].name)
+      throw SceneError(r.loc, r.name, "a motion block must repeat one request (found " +
+                                          block[0].name + " and " + r.name + ")");
+  const std::string& name = block[0].name;
+  static const std::set<std::string> transforms = {"Translate", "Rotate", "Scale", "Skew",
+                                                   "ConcatTransform", "Transform", "Identity", "Perspective"};
+  static const std::set<std::string> geometry = {"Sphere", "Cone", "Cylinder", "Hyperboloid", "Paraboloid",
+                                                 "Disk", "Torus", "Polygon", "GeneralPolygon", "PointsPolygons",
+                                                 "PointsGeneralPolygons", "Patch", "PatchMesh"};
+  if (times.size() == 1) {
+    dispatch(block[0]);
+  } else if (transforms.count(name)) {
+    motion_transform(block, times);
+  } else if (geometry.count(name)) {
+    const auto& gs = st_->top();
+    motion_geometry(block, times, gs.ctm_keys.size() == times.size() ? gs.ctm_keys : std::vector<Mat4>{});
+  } else {
+    diag_.warn_once("motion/" + name, block[0].loc.str() + ": motion of " + name +
+                                          " is not supported; its first time sample is used");
+    dispatch(block[0]);
+  }
+}
+
+void SceneBuilder::motion_transform(const std::vector<RibRequest>& reqs, const std::vector<float>& times) {
+  auto& gs = st_->top();
+  const size_t n = reqs.size();
+  std::vector<Mat4> keys = gs.ctm_keys.empty() ? std::vector<Mat4>(n, gs.ctm) : gs.ctm_keys;
+  if (keys.size() != n)
+    throw SceneError(reqs[0].loc, reqs[0].name,
+                     "moves with " + std::to_string(n) + " time samples under a transform that moves with " +
+                         std::to_string(keys.size()) + "; use the same times");
+  const Mat4 camera_from_world = st_->camera_from_world;
+  const bool camera_moves = st_->camera_from_world_keys.size() == n;
+  for (size_t k = 0; k < n; ++k) {
+    gs.ctm = keys[k];
+    if (camera_moves) st_->camera_from_world = st_->camera_from_world_keys[k];
+    invoke(reqs[k]);
+    keys[k] = gs.ctm;
+  }
+  st_->camera_from_world = camera_from_world;
+  gs.ctm = keys[0];
+  bool moves = false;
+  for (const Mat4& m : keys) moves = moves || m != keys[0];
+  gs.ctm_keys = moves ? keys : std::vector<Mat4>{};
+  gs.ctm_times = moves ? times : std::vector<float>{};
+}
+
+void SceneBuilder::motion_geometry(const std::vector<RibRequest>& reqs, const std::vector<float>& times,
+                                   const std::vector<Mat4>& ctms) {
+  auto& gs = st_->top();
+  const Mat4 keep = gs.ctm;
+  const size_t n = reqs.size();
+  std::vector<std::vector<std::shared_ptr<Shape>>> caps(n);
+  for (size_t k = 0; k < n; ++k) {
+    gs.ctm = ctms.size() == n ? ctms[k] : keep;
+    st_->capture = &caps[k];
+    try {
+      invoke(reqs[k]);
+    } catch (...) {
+      st_->capture = nullptr;
+      gs.ctm = keep;
+      throw;
+    }
+  }
+  st_->capture = nullptr;
+  gs.ctm = keep;
+  for (size_t k = 1; k < n; ++k)
+    if (caps[k].size() != caps[0].size())
+      throw SceneError(reqs[k].loc, reqs[k].name, "the time samples of a moving primitive must have the same topology");
+  const size_t before = st_->primitives.size();
+  add_shapes(caps[0], reqs[0]);
+  for (size_t j = 0; j < caps[0].size(); ++j) {
+    ScenePrimitive& p = st_->primitives[before + j];
+    for (size_t k = 0; k < n; ++k) {
+      if (std::string(caps[k][j]->kind()) != caps[0][j]->kind())
+        throw SceneError(reqs[k].loc, reqs[k].name, "time samples of different kinds of primitive");
+      caps[k][j]->flip_normal = caps[0][j]->flip_normal;
+      p.keys.push_back(caps[k][j]);
+    }
+    p.times = times;
+  }
+}
+
+void SceneBuilder::Shutter(const RibRequest& req) {
+  std::vector<double> n;
+  take_numbers(req, 0, 2, n);
+  if (n[1] < n[0]) throw SceneError(req.loc, req.name, "close must not be before open");
+  st_->options.shutter_open = n[0];
+  st_->options.shutter_close = n[1];
+}
+
+void SceneBuilder::DepthOfField(const RibRequest& req) {
+  if (req.args.empty()) {  // no arguments: back to a pinhole camera
+    st_->options.fstop = 0;
+    return;
+  }
+  std::vector<double> n;
+  take_numbers(req, 0, 3, n);
+  if (!(n[0] > 0 && n[1] > 0 && n[2] > 0))
+    throw SceneError(req.loc, req.name, "fstop, focallength and focaldistance must be positive");
+  st_->options.fstop = n[0];
+  st_->options.focal_length = n[1];
+  st_->options.focal_distance = n[2];
+}
+
+void SceneBuilder::GeometricApproximation(const RibRequest& req) {
+  std::string type = take_string(req, 0, "approximation type");
+  std::vector<double> n;
+  take_numbers(req, 1, 1, n);
+  if (n[0] < 0) throw SceneError(req.loc, req.name, "value must not be negative");
+  if (type == "motionfactor") st_->mut_attrs().motion_factor = static_cast<float>(n[0]);
+  else if (type == "focusfactor") st_->mut_attrs().focus_factor = static_cast<float>(n[0]);
+  else
+    diag_.warn_once("geomapprox/" + type, req.loc.str() + ": GeometricApproximation \"" + type +
+                                              "\" is not supported; ignored");
+}
+
+}  // namespace reyes
