@@ -3,7 +3,36 @@
 #include "common/rib/scene_builder.h"
 #include "common/rib/scene_builder_state.h"
 
+#include <algorithm>
+
 namespace reyes {
+
+namespace {
+
+// A moving transform at time t: entrywise linear between its keys (clamped at the ends).
+Mat4 transform_at(const std::vector<Mat4>& keys, const std::vector<float>& times, float t) {
+  if (keys.size() == 1 || t <= times.front()) return keys.front();
+  if (t >= times.back()) return keys.back();
+  size_t i = 0;
+  while (i + 2 < times.size() && t > times[i + 1]) ++i;
+  double f = (t - times[i]) / double(times[i + 1] - times[i]);
+  return keys[i] * (1.0 - f) + keys[i + 1] * f;
+}
+
+std::vector<float> union_of(const std::vector<float>& a, const std::vector<float>& b) {
+  std::vector<float> u(a);
+  u.insert(u.end(), b.begin(), b.end());
+  std::sort(u.begin(), u.end());
+  u.erase(std::unique(u.begin(), u.end()), u.end());
+  return u;
+}
+
+bool is_relative_transform(const std::string& n) {
+  return n == "Translate" || n == "Rotate" || n == "Scale" || n == "Skew" || n == "ConcatTransform" ||
+         n == "Perspective";
+}
+
+}  // namespace
 
 void SceneBuilder::MotionBegin(const RibRequest& req) {
   if (st_->in_motion) throw SceneError(req.loc, req.name, "nested MotionBegin");
@@ -44,8 +73,12 @@ void SceneBuilder::MotionEnd(const RibRequest& req) {
   } else if (transforms.count(name)) {
     motion_transform(block, times);
   } else if (geometry.count(name)) {
+    // Deformation under a moving transform: the transform is taken at the block's times.
     const auto& gs = st_->top();
-    motion_geometry(block, times, gs.ctm_keys.size() == times.size() ? gs.ctm_keys : std::vector<Mat4>{});
+    std::vector<Mat4> ctms;
+    if (!gs.ctm_keys.empty())
+      for (float t : times) ctms.push_back(transform_at(gs.ctm_keys, gs.ctm_times, t));
+    motion_geometry(block, times, ctms);
   } else {
     diag_.warn_once("motion/" + name, block[0].loc.str() + ": motion of " + name +
                                           " is not supported; its first time sample is used");
@@ -56,11 +89,27 @@ void SceneBuilder::MotionEnd(const RibRequest& req) {
 void SceneBuilder::motion_transform(const std::vector<RibRequest>& reqs, const std::vector<float>& times) {
   auto& gs = st_->top();
   const size_t n = reqs.size();
+  if (!gs.ctm_keys.empty() && gs.ctm_times != times) {
+    // Different times: a relative transform composes at the union of both sets of times,
+    // each side linear between its own keys.
+    if (!is_relative_transform(reqs[0].name))
+      throw SceneError(reqs[0].loc, reqs[0].name,
+                       "moves at other times than the transform it replaces; use the same times");
+    std::vector<Mat4> own(n);
+    for (size_t k = 0; k < n; ++k) {
+      gs.ctm = Mat4(1.0);
+      invoke(reqs[k]);
+      own[k] = gs.ctm;
+    }
+    std::vector<float> all = union_of(times, gs.ctm_times);
+    std::vector<Mat4> keys;
+    for (float t : all) keys.push_back(transform_at(gs.ctm_keys, gs.ctm_times, t) * transform_at(own, times, t));
+    gs.ctm = keys[0];
+    gs.ctm_keys = keys;
+    gs.ctm_times = all;
+    return;
+  }
   std::vector<Mat4> keys = gs.ctm_keys.empty() ? std::vector<Mat4>(n, gs.ctm) : gs.ctm_keys;
-  if (keys.size() != n)
-    throw SceneError(reqs[0].loc, reqs[0].name,
-                     "moves with " + std::to_string(n) + " time samples under a transform that moves with " +
-                         std::to_string(keys.size()) + "; use the same times");
   const Mat4 camera_from_world = st_->camera_from_world;
   const bool camera_moves = st_->camera_from_world_keys.size() == n;
   for (size_t k = 0; k < n; ++k) {

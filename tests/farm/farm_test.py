@@ -211,6 +211,23 @@ def test_bad_scene_fails_with_the_parse_error(root, ref):
     assert "bad.rib:2" in r.stderr and "syntax error" in r.stderr, r.stderr
 
 
+def test_motion_blur_and_dof_same_bytes_on_the_farm(root, ref):
+    scene = os.path.join(SCENES, "farm", "motion.rib")
+    local = os.path.join(root, "local")
+    os.makedirs(local)
+    r = subprocess.run([os.path.join(BIN, "reyes"), "render", scene, "--local", "-q", "-o", "m.tif"], cwd=local,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    farm = Farm(root)
+    farm.start_coordinator()
+    farm.start_worker("a")
+    farm.start_worker("b")
+    out = os.path.join(root, "out")
+    os.makedirs(out)
+    farm.reyes("submit", scene, "--wait", "-q", "-o", "m.tif", "--bucket-size", "32", cwd=out, timeout=600)
+    assert read(os.path.join(out, "m.tif")) == read(os.path.join(local, "m.tif")), "motion blur differs on the farm"
+
+
 def test_wrong_version_is_refused(root, ref):
     farm = Farm(root)
     farm.start_coordinator()
