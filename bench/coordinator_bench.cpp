@@ -32,7 +32,8 @@ void BM_JobManagerLeases(benchmark::State& state) {
     state.PauseTiming();
     std::filesystem::remove_all(dir);
     JobStore store(dir / "c.db", durable);  // durable: fsync every commit
-    JobManager jm({}, &store, [] { return 0.0; }, "b");
+    JobManager jm(
+        {}, &store, [] { return 0.0; }, "b");
     std::string job = jm.submit("bench", 0, {}, 0, ten_thousand_buckets(), "");
     std::string err;
     std::vector<std::string> workers;
@@ -51,10 +52,17 @@ void BM_JobManagerLeases(benchmark::State& state) {
     }
     state.counters["leases"] = static_cast<double>(n);
   }
-  state.counters["leases_per_s"] = benchmark::Counter(10000.0 * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["leases_per_s"] =
+      benchmark::Counter(10000.0 * state.iterations(), benchmark::Counter::kIsRate);
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_JobManagerLeases)->Arg(0)->Arg(1)->ArgName("durable")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_JobManagerLeases)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("durable")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 // The coordinator over gRPC: `threads` light workers lease one bucket and return a tiny tile.
 void BM_CoordinatorLeasesOverGrpc(benchmark::State& state) {
@@ -74,7 +82,8 @@ void BM_CoordinatorLeasesOverGrpc(benchmark::State& state) {
       return;
     }
     std::string job = coord.manager().submit("bench", 0, {}, 0, ten_thousand_buckets(), "");
-    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(coord.port()), grpc::InsecureChannelCredentials());
+    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(coord.port()),
+                                       grpc::InsecureChannelCredentials());
     std::atomic<int> leased{0};
     state.ResumeTiming();
     std::vector<std::thread> pool;
@@ -120,10 +129,17 @@ void BM_CoordinatorLeasesOverGrpc(benchmark::State& state) {
     coord.shutdown();
     state.ResumeTiming();
   }
-  state.counters["leases_per_s"] = benchmark::Counter(10000.0 * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["leases_per_s"] =
+      benchmark::Counter(10000.0 * state.iterations(), benchmark::Counter::kIsRate);
   std::filesystem::remove_all(dir);
 }
-BENCHMARK(BM_CoordinatorLeasesOverGrpc)->Arg(16)->Arg(64)->ArgName("workers")->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_CoordinatorLeasesOverGrpc)
+    ->Arg(16)
+    ->Arg(64)
+    ->ArgName("workers")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace reyes

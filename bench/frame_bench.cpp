@@ -33,14 +33,29 @@ void BM_Frame(benchmark::State& state, const char* rel, bool shared) {
     benchmark::DoNotOptimize(fr.image.rgba().data());
   }
   state.counters["micropolygons"] = static_cast<double>(mp);
-  state.counters["mp_per_s"] = benchmark::Counter(static_cast<double>(mp) * state.iterations(),
-                                                  benchmark::Counter::kIsRate);
+  state.counters["mp_per_s"] =
+      benchmark::Counter(static_cast<double>(mp) * state.iterations(), benchmark::Counter::kIsRate);
 }
-BENCHMARK_CAPTURE(BM_Frame, demo, "demo.rib", false)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Frame, bike, "aqsis/archives/bike.rib", true)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Frame, singlepolygon_transparent, "aqsis/objectinstance/singlepolygon.rib", true)
-    ->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_Frame, vase, "aqsis/vase/vase.rib", true)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(BM_Frame, demo, "demo.rib", false)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Frame, bike, "aqsis/archives/bike.rib", true)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Frame, singlepolygon_transparent, "aqsis/objectinstance/singlepolygon.rib",
+                  true)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_Frame, vase, "aqsis/vase/vase.rib", true)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace reyes

@@ -11,12 +11,13 @@ namespace reyes {
 namespace {
 
 std::shared_ptr<const Scene> sphere_scene(const char* surface) {
-  std::string rib = std::string(
-                        "Format 256 256 1\nPixelSamples 4 4\nProjection \"perspective\" \"fov\" 30\n"
-                        "WorldBegin\nLightSource \"ambientlight\" 1 \"intensity\" 0.1\n"
-                        "LightSource \"distantlight\" 2 \"from\" [1 1 -1] \"to\" [0 0 0]\n"
-                        "LightSource \"pointlight\" 3 \"from\" [-2 2 -2] \"intensity\" 8\nSurface \"") +
-                    surface + "\"\nTranslate 0 0 5\nSphere 1 -1 1 360\nWorldEnd\n";
+  std::string rib =
+      std::string(
+          "Format 256 256 1\nPixelSamples 4 4\nProjection \"perspective\" \"fov\" 30\n"
+          "WorldBegin\nLightSource \"ambientlight\" 1 \"intensity\" 0.1\n"
+          "LightSource \"distantlight\" 2 \"from\" [1 1 -1] \"to\" [0 0 0]\n"
+          "LightSource \"pointlight\" 3 \"from\" [-2 2 -2] \"intensity\" 8\nSurface \"") +
+      surface + "\"\nTranslate 0 0 5\nSphere 1 -1 1 360\nWorldEnd\n";
   Diagnostics diag;
   diag.set_quiet(true);
   auto r = load_rib_text(rib, "bench.rib", ".", diag);

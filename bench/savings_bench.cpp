@@ -12,8 +12,10 @@ namespace {
 
 std::string scene(const std::string& options, const std::string& object_prefix) {
   return "Format 320 240 1\nPixelSamples 4 4\nProjection \"perspective\" \"fov\" 40\n" + options +
-         "Translate 0 0 6\nWorldBegin\nLightSource \"distantlight\" 1 \"from\" [-1 2 -3] \"to\" [0 0 0]\n"
-         "Surface \"plastic\"\n" + object_prefix +
+         "Translate 0 0 6\nWorldBegin\nLightSource \"distantlight\" 1 \"from\" [-1 2 -3] \"to\" [0 "
+         "0 0]\n"
+         "Surface \"plastic\"\n" +
+         object_prefix +
          "Sphere 1 -1 1 360\nTranslate 1.5 0 1\nCylinder 0.5 -1 1 360\n"
          "Polygon \"P\" [-4 -1 -2  4 -1 -2  4 -1 6  -4 -1 6]\nWorldEnd\n";
 }
@@ -35,11 +37,15 @@ void BM_Variant(benchmark::State& state, const char* options, const char* prefix
 }
 
 BENCHMARK_CAPTURE(BM_Variant, static_shutter_closed, "", "")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Variant, static_shutter_open, "Shutter 0 1\n", "")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Variant, moving, "Shutter 0 1\n", "MotionBegin [0 1]\nTranslate 0 0 0\nTranslate 0.3 0 0\nMotionEnd\n")
+BENCHMARK_CAPTURE(BM_Variant, static_shutter_open, "Shutter 0 1\n", "")
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Variant, depth_of_field, "DepthOfField 8 0.3 6\n", "")->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Variant, transparent, "", "Opacity 0.6 0.6 0.6\n")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Variant, moving, "Shutter 0 1\n",
+                  "MotionBegin [0 1]\nTranslate 0 0 0\nTranslate 0.3 0 0\nMotionEnd\n")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Variant, depth_of_field, "DepthOfField 8 0.3 6\n", "")
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Variant, transparent, "", "Opacity 0.6 0.6 0.6\n")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace reyes

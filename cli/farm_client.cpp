@@ -15,12 +15,18 @@ namespace {
 
 const char* state_name(v1::JobState s) {
   switch (s) {
-    case v1::JOB_QUEUED: return "queued";
-    case v1::JOB_RUNNING: return "running";
-    case v1::JOB_DONE: return "done";
-    case v1::JOB_FAILED: return "failed";
-    case v1::JOB_CANCELLED: return "cancelled";
-    default: return "unknown";
+    case v1::JOB_QUEUED:
+      return "queued";
+    case v1::JOB_RUNNING:
+      return "running";
+    case v1::JOB_DONE:
+      return "done";
+    case v1::JOB_FAILED:
+      return "failed";
+    case v1::JOB_CANCELLED:
+      return "cancelled";
+    default:
+      return "unknown";
   }
 }
 
@@ -48,11 +54,13 @@ JobView view_of(const v1::JobStatus& s) {
 }
 
 std::chrono::system_clock::time_point in_seconds(double s) {
-  return std::chrono::system_clock::now() + std::chrono::milliseconds(static_cast<long long>(s * 1000));
+  return std::chrono::system_clock::now() +
+         std::chrono::milliseconds(static_cast<long long>(s * 1000));
 }
 
 std::string describe(const grpc::Status& st) {
-  if (st.error_code() == grpc::StatusCode::UNAVAILABLE) return "coordinator unavailable: " + st.error_message();
+  if (st.error_code() == grpc::StatusCode::UNAVAILABLE)
+    return "coordinator unavailable: " + st.error_message();
   return st.error_message();
 }
 
@@ -76,7 +84,8 @@ FarmClient::FarmClient(const std::string& address) : impl_(std::make_unique<Impl
 FarmClient::~FarmClient() = default;
 
 bool FarmClient::submit(const std::string& scene, int priority, int bucket_size,
-                        const std::string& output_override, std::string* job_id, std::string* error) {
+                        const std::string& output_override, std::string* job_id,
+                        std::string* error) {
   PackedBundle bundle;
   if (!pack_scene(scene, bundle, error)) return false;
   v1::FindMissingBlobsRequest fm;
@@ -133,8 +142,9 @@ bool FarmClient::submit(const std::string& scene, int priority, int bucket_size,
   return true;
 }
 
-bool FarmClient::watch(const std::string& job_id, const std::function<void(const JobView&)>& on_update,
-                       JobView* final_view, std::string* error, double give_up_seconds) {
+bool FarmClient::watch(const std::string& job_id,
+                       const std::function<void(const JobView&)>& on_update, JobView* final_view,
+                       std::string* error, double give_up_seconds) {
   auto last_contact = std::chrono::steady_clock::now();
   double backoff = 0.1;
   for (;;) {
@@ -158,7 +168,8 @@ bool FarmClient::watch(const std::string& job_id, const std::function<void(const
     grpc::Status s = reader->Finish();
     if (s.error_code() == grpc::StatusCode::NOT_FOUND) return *error = s.error_message(), false;
     // The coordinator went away (or restarted): try again until it answers.
-    double away = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_contact).count();
+    double away =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_contact).count();
     if (away > give_up_seconds) return *error = "lost the coordinator: " + describe(s), false;
     std::this_thread::sleep_for(std::chrono::duration<double>(backoff));
     backoff = std::min(backoff * 2, 2.0);
@@ -226,7 +237,8 @@ bool FarmClient::fetch(const std::string& job_id,
 
 std::string client_output_path(const FrameView& f, size_t index, const std::string& override_path,
                                int frame_count) {
-  std::string display = index < f.display_paths.size() ? f.display_paths[index] : f.outputs.at(index);
+  std::string display =
+      index < f.display_paths.size() ? f.display_paths[index] : f.outputs.at(index);
   return output_path(display, override_path, index == 0, f.frame, frame_count);
 }
 

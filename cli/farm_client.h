@@ -29,8 +29,8 @@ class FarmClient {
   ~FarmClient();
 
   // Packs `scene`, uploads the blobs the coordinator lacks, submits. Returns the job id.
-  bool submit(const std::string& scene, int priority, int bucket_size, const std::string& output_override,
-              std::string* job_id, std::string* error);
+  bool submit(const std::string& scene, int priority, int bucket_size,
+              const std::string& output_override, std::string* job_id, std::string* error);
   // Streams status until the job finishes; reconnects while the coordinator is away (for at
   // most `give_up_seconds` without contact). `on_update` sees every status.
   bool watch(const std::string& job_id, const std::function<void(const JobView&)>& on_update,

@@ -62,12 +62,16 @@ int fetch_outputs(FarmClient& client, const JobView& job, const std::string& ove
   std::map<std::string, std::string> dest;
   int frames = static_cast<int>(job.frames.size());
   for (const auto& f : job.frames)
-    for (size_t i = 0; i < f.outputs.size(); ++i) dest[f.outputs[i]] = client_output_path(f, i, override_path, frames);
+    for (size_t i = 0; i < f.outputs.size(); ++i)
+      dest[f.outputs[i]] = client_output_path(f, i, override_path, frames);
   std::string err;
-  bool ok = client.fetch(job.id, [&](const std::string& name, const std::string& data) {
-    auto it = dest.find(name);
-    return write_file(it == dest.end() ? name : it->second, data);
-  }, &err);
+  bool ok = client.fetch(
+      job.id,
+      [&](const std::string& name, const std::string& data) {
+        auto it = dest.find(name);
+        return write_file(it == dest.end() ? name : it->second, data);
+      },
+      &err);
   if (!ok) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
@@ -75,10 +79,12 @@ int fetch_outputs(FarmClient& client, const JobView& job, const std::string& ove
   return 0;
 }
 
-int wait_and_report(FarmClient& client, const std::string& job_id, bool progress, JobView* final_view) {
+int wait_and_report(FarmClient& client, const std::string& job_id, bool progress,
+                    JobView* final_view) {
   JobProgress bar(progress);
   std::string err;
-  if (!client.watch(job_id, [&](const JobView& v) { bar.update(v); }, final_view, &err)) {
+  if (!client.watch(
+          job_id, [&](const JobView& v) { bar.update(v); }, final_view, &err)) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
@@ -122,17 +128,22 @@ static void print_json(const JobView& j) {
   auto esc = [](const std::string& s) {
     std::string o;
     for (char c : s) {
-      if (c == '"' || c == '\\') o += '\\', o += c;
-      else if (c == '\n') o += "\\n";
-      else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
-      else o += c;
+      if (c == '"' || c == '\\')
+        o += '\\', o += c;
+      else if (c == '\n')
+        o += "\\n";
+      else if (static_cast<unsigned char>(c) < 0x20)
+        o += ' ';
+      else
+        o += c;
     }
     return o;
   };
-  std::printf("{\"id\":\"%s\",\"name\":\"%s\",\"state\":\"%s\",\"priority\":%d,\"error\":\"%s\","
-              "\"elapsed\":%.3f,\"workers_busy\":%d,\"grids_shaded_again\":%lld,\"frames\":[",
-              j.id.c_str(), esc(j.name).c_str(), j.state.c_str(), j.priority, esc(j.error).c_str(),
-              j.elapsed, j.workers_busy, j.grids_shaded_again);
+  std::printf(
+      "{\"id\":\"%s\",\"name\":\"%s\",\"state\":\"%s\",\"priority\":%d,\"error\":\"%s\","
+      "\"elapsed\":%.3f,\"workers_busy\":%d,\"grids_shaded_again\":%lld,\"frames\":[",
+      j.id.c_str(), esc(j.name).c_str(), j.state.c_str(), j.priority, esc(j.error).c_str(),
+      j.elapsed, j.workers_busy, j.grids_shaded_again);
   for (size_t i = 0; i < j.frames.size(); ++i) {
     const auto& f = j.frames[i];
     std::printf("%s{\"frame\":%d,\"done\":%d,\"total\":%d,\"written\":%s}", i ? "," : "", f.frame,
@@ -153,7 +164,8 @@ int run_status(const std::string& coordinator, const std::string& job, bool json
     return std::fprintf(stderr, "error: %s\n", err.c_str()), 1;
   }
   if (json) {
-    if (!job.empty()) print_json(jobs[0]);
+    if (!job.empty())
+      print_json(jobs[0]);
     else {
       std::printf("[");
       for (size_t i = 0; i < jobs.size(); ++i) {
@@ -169,8 +181,8 @@ int run_status(const std::string& coordinator, const std::string& job, bool json
     int done = 0, total = 0;
     for (const auto& f : j.frames) done += f.done, total += f.total;
     std::printf("%s  %-9s  pri %d  %d/%d buckets  %zu frames  %.1fs  %s%s%s\n", j.id.c_str(),
-                j.state.c_str(), j.priority, done, total, j.frames.size(), j.elapsed, j.name.c_str(),
-                j.error.empty() ? "" : "  error: ", j.error.c_str());
+                j.state.c_str(), j.priority, done, total, j.frames.size(), j.elapsed,
+                j.name.c_str(), j.error.empty() ? "" : "  error: ", j.error.c_str());
   }
   return 0;
 }
@@ -194,8 +206,8 @@ int run_fetch(const std::string& coordinator, const std::string& job, bool wait,
   } else {
     if (!client.get(job, &v, &err)) return std::fprintf(stderr, "error: %s\n", err.c_str()), 1;
     if (v.state != "done") {
-      std::fprintf(stderr, "job %s is %s%s%s\n", job.c_str(), v.state.c_str(), v.error.empty() ? "" : ": ",
-                   v.error.c_str());
+      std::fprintf(stderr, "job %s is %s%s%s\n", job.c_str(), v.state.c_str(),
+                   v.error.empty() ? "" : ": ", v.error.c_str());
       return 1;
     }
   }
@@ -246,7 +258,8 @@ int run_embedded_render(const RenderCommandOptions& opt) {
         rc = wait_and_report(client, job_id, opt.progress, &done);
         if (rc == 0) rc = fetch_outputs(client, done, opt.output);
         if (rc == 0 && opt.stats)
-          std::fprintf(stderr, "%s: %.3fs through the embedded farm, %lld grids shaded more than once\n",
+          std::fprintf(stderr,
+                       "%s: %.3fs through the embedded farm, %lld grids shaded more than once\n",
                        opt.scene.c_str(), done.elapsed, done.grids_shaded_again);
       }
       worker.stop();

@@ -1,7 +1,7 @@
 // The `reyes` command line client.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdlib>
 
 #include "cli/farm_commands.h"
@@ -21,9 +21,12 @@ int main(int argc, char** argv) {
   bool local = false;
   auto* cmd = app.add_subcommand("render", "render a RIB scene (embedded farm, or --coordinator)");
   cmd->add_option("scene", render.scene, "RIB file (.rib or .rib.gz)")->required();
-  cmd->add_option("-o,--output", render.output, "write the first display to FILE (format by extension)");
-  cmd->add_option("--threads", render.threads, "worker threads (0 = all cores)")->check(CLI::Range(0, 1024));
-  cmd->add_option("--bucket-size", bucket, "bucket size in pixels (overrides the scene)")->check(CLI::Range(1, 4096));
+  cmd->add_option("-o,--output", render.output,
+                  "write the first display to FILE (format by extension)");
+  cmd->add_option("--threads", render.threads, "worker threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--bucket-size", bucket, "bucket size in pixels (overrides the scene)")
+      ->check(CLI::Range(1, 4096));
   cmd->add_option("--coordinator", render_coord, "render on this farm instead of the embedded one");
   cmd->add_flag("--local", local, "render in this process without the farm layer");
   cmd->add_flag("--stats", render.stats, "print render statistics");
@@ -33,11 +36,13 @@ int main(int argc, char** argv) {
   submit.coordinator = default_coord;
   auto* sub = app.add_subcommand("submit", "submit a scene to a coordinator");
   sub->add_option("scene", submit.scene, "RIB file")->required();
-  sub->add_option("--coordinator", submit.coordinator, "coordinator address (env REYES_COORDINATOR)");
+  sub->add_option("--coordinator", submit.coordinator,
+                  "coordinator address (env REYES_COORDINATOR)");
   sub->add_flag("--wait", submit.wait, "wait for the job, show progress and fetch its images");
   sub->add_option("-o,--output", submit.output, "with --wait: write the first display to FILE");
   sub->add_option("--priority", submit.priority, "higher runs first");
-  sub->add_option("--bucket-size", submit.bucket_size, "bucket size in pixels")->check(CLI::Range(0, 4096));
+  sub->add_option("--bucket-size", submit.bucket_size, "bucket size in pixels")
+      ->check(CLI::Range(0, 4096));
   sub->add_flag("-q,--quiet", quiet, "no progress bar");
 
   std::string coord = default_coord, job, out;

@@ -7,8 +7,11 @@ namespace reyes {
 bool stream_is_terminal(std::FILE* f) { return isatty(fileno(f)) != 0; }
 
 ProgressBar::ProgressBar(std::FILE* out, std::string label, bool enabled)
-    : out_(out), label_(std::move(label)), enabled_(enabled),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : out_(out),
+      label_(std::move(label)),
+      enabled_(enabled),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 void ProgressBar::update(int done, int total) {
   if (!enabled_ || total <= 0) return;

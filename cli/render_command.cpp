@@ -33,7 +33,8 @@ int run_render_command(const RenderCommandOptions& opt) {
   BuildResult built = load_rib_file(opt.scene, diag);
   if (!built.ok()) {
     for (const auto& e : built.errors) std::fprintf(stderr, "error: %s\n", e.c_str());
-    std::fprintf(stderr, "%s: render failed with %zu error(s)\n", opt.scene.c_str(), built.errors.size());
+    std::fprintf(stderr, "%s: render failed with %zu error(s)\n", opt.scene.c_str(),
+                 built.errors.size());
     return 1;
   }
   if (built.frames.empty()) {

@@ -6,10 +6,10 @@
 #include <chrono>
 
 #include "common/bundle/blob_store.h"
+#include "common/core/sha256.h"
 #include "coordinator/coordinator_service.h"
 #include "coordinator/frame_writer.h"
 #include "coordinator/scene_analysis.h"
-#include "common/core/sha256.h"
 
 namespace reyes {
 
@@ -43,7 +43,8 @@ bool Coordinator::start(std::string* error) {
       // --fsync may lose the last tiles): otherwise it is rendered again.
       std::error_code ec;
       if (b.state == int(BucketState::Done) &&
-          !std::filesystem::is_regular_file(tile_path(cfg_.data_dir, stored.job.id, b.frame, b.bucket, b.digest), ec))
+          !std::filesystem::is_regular_file(
+              tile_path(cfg_.data_dir, stored.job.id, b.frame, b.bucket, b.digest), ec))
         b.state = int(BucketState::Pending);
     }
     manager_->restore(checked, std::move(a.frames), job_finished(stored.job.state) ? "" : a.error);
@@ -79,7 +80,8 @@ void Coordinator::background_loop() {
         spdlog::info("job {} frame {} written", job_id, job->frames[frame].spec.number);
       } catch (const std::exception& e) {
         spdlog::error("job {} frame {}: {}", job_id, frame, e.what());
-        manager_->fail("", "", job_id, frame, {}, true, std::string("cannot write the frame: ") + e.what());
+        manager_->fail("", "", job_id, frame, {}, true,
+                       std::string("cannot write the frame: ") + e.what());
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

@@ -86,16 +86,19 @@ void to_proto(const JobRec& j, int workers_busy, double now, v1::JobStatus* out)
       fp->add_outputs(o);
       out->add_outputs(o);
     }
-    for (const auto& d : display_paths(f.spec, std::filesystem::path(j.manifest.scene).stem().string()))
+    for (const auto& d :
+         display_paths(f.spec, std::filesystem::path(j.manifest.scene).stem().string()))
       fp->add_display_paths(d);
   }
 }
 
 // ---- Farm ------------------------------------------------------------------------------
 
-Status FarmServiceImpl::FindMissingBlobs(grpc::ServerContext*, const v1::FindMissingBlobsRequest* req,
+Status FarmServiceImpl::FindMissingBlobs(grpc::ServerContext*,
+                                         const v1::FindMissingBlobsRequest* req,
                                          v1::FindMissingBlobsResponse* resp) {
-  if (req->digests_size() > 1000000) return Status(StatusCode::RESOURCE_EXHAUSTED, "too many digests");
+  if (req->digests_size() > 1000000)
+    return Status(StatusCode::RESOURCE_EXHAUSTED, "too many digests");
   for (const auto& d : req->digests())
     if (!blobs_->has(d)) resp->add_missing(d);
   return Status::OK;
@@ -114,8 +117,9 @@ Status FarmServiceImpl::PutBlobs(grpc::ServerContext*, grpc::ServerReader<v1::Bl
     if (digest.empty()) return Status(StatusCode::INVALID_ARGUMENT, "blob chunk without a digest");
     data += chunk.data();
     if (static_cast<long long>(data.size()) > cfg_->max_blob_bytes)
-      return Status(StatusCode::RESOURCE_EXHAUSTED,
-                    "blob " + digest + " exceeds the limit of " + std::to_string(cfg_->max_blob_bytes) + " bytes");
+      return Status(StatusCode::RESOURCE_EXHAUSTED, "blob " + digest + " exceeds the limit of " +
+                                                        std::to_string(cfg_->max_blob_bytes) +
+                                                        " bytes");
     if (chunk.last()) {
       std::string err;
       if (!blobs_->put(digest, data, &err)) return Status(StatusCode::INVALID_ARGUMENT, err);
@@ -135,7 +139,8 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext*, const v1::SubmitJobReque
   if (!bad.empty()) return Status(StatusCode::INVALID_ARGUMENT, bad);
   for (const auto& f : m.files)
     if (!blobs_->has(f.digest))
-      return Status(StatusCode::FAILED_PRECONDITION, "blob for \"" + f.path + "\" was not uploaded");
+      return Status(StatusCode::FAILED_PRECONDITION,
+                    "blob for \"" + f.path + "\" was not uploaded");
   if (req->bucket_size() < 0 || req->bucket_size() > 4096)
     return Status(StatusCode::INVALID_ARGUMENT, "bucket size must be in [0, 4096]");
   std::string key = sha256_hex(m.serialize()).substr(0, 24);
@@ -143,9 +148,10 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext*, const v1::SubmitJobReque
   std::string name = req->name().empty() ? m.scene : req->name();
   std::string override_name = std::filesystem::path(req->output_override()).filename().string();
   if (!req->output_override().empty() && (override_name.empty() || override_name == ".."))
-    return Status(StatusCode::INVALID_ARGUMENT, "bad output name \"" + req->output_override() + "\"");
-  std::string id = jobs_->submit(name, req->priority(), m, req->bucket_size(), std::move(a.frames), a.error,
-                                 override_name);
+    return Status(StatusCode::INVALID_ARGUMENT,
+                  "bad output name \"" + req->output_override() + "\"");
+  std::string id = jobs_->submit(name, req->priority(), m, req->bucket_size(), std::move(a.frames),
+                                 a.error, override_name);
   spdlog::info("job {} submitted: {}{}", id, name, a.error.empty() ? "" : " (scene error)");
   resp->set_job_id(id);
   return Status::OK;
@@ -177,19 +183,25 @@ Status FarmServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobReq
   return Status(StatusCode::UNAVAILABLE, "coordinator is shutting down");
 }
 
-Status FarmServiceImpl::ListJobs(grpc::ServerContext*, const v1::ListJobsRequest*, v1::ListJobsResponse* resp) {
-  for (const auto& j : jobs_->jobs()) to_proto(j, jobs_->workers_busy(j.id), wall_now(), resp->add_jobs());
+Status FarmServiceImpl::ListJobs(grpc::ServerContext*, const v1::ListJobsRequest*,
+                                 v1::ListJobsResponse* resp) {
+  for (const auto& j : jobs_->jobs())
+    to_proto(j, jobs_->workers_busy(j.id), wall_now(), resp->add_jobs());
   return Status::OK;
 }
 
-Status FarmServiceImpl::GetJob(grpc::ServerContext*, const v1::GetJobRequest* req, v1::JobStatus* resp) {
-  if (!jobs_->with_job(req->job_id(), [&](const JobRec& j, int busy) { to_proto(j, busy, wall_now(), resp); }))
+Status FarmServiceImpl::GetJob(grpc::ServerContext*, const v1::GetJobRequest* req,
+                               v1::JobStatus* resp) {
+  if (!jobs_->with_job(req->job_id(),
+                       [&](const JobRec& j, int busy) { to_proto(j, busy, wall_now(), resp); }))
     return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
   return Status::OK;
 }
 
-Status FarmServiceImpl::CancelJob(grpc::ServerContext*, const v1::CancelJobRequest* req, v1::CancelJobResponse* resp) {
-  if (!jobs_->cancel(req->job_id())) return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
+Status FarmServiceImpl::CancelJob(grpc::ServerContext*, const v1::CancelJobRequest* req,
+                                  v1::CancelJobResponse* resp) {
+  if (!jobs_->cancel(req->job_id()))
+    return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
   resp->set_state(to_proto(jobs_->job(req->job_id())->state));
   return Status::OK;
 }
@@ -199,13 +211,15 @@ Status FarmServiceImpl::FetchOutput(grpc::ServerContext*, const v1::FetchOutputR
   auto j = jobs_->job(req->job_id());
   if (!j) return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
   if (j->state != JobState::Done)
-    return Status(StatusCode::FAILED_PRECONDITION, std::string("job is ") + job_state_name(j->state) +
+    return Status(StatusCode::FAILED_PRECONDITION, std::string("job is ") +
+                                                       job_state_name(j->state) +
                                                        (j->error.empty() ? "" : ": " + j->error));
   for (const auto& f : j->frames)
     for (const auto& name : f.outputs) {
       auto data = read_whole_file(output_dir(cfg_->data_dir, j->id) / name);
       if (!data) return Status(StatusCode::DATA_LOSS, "output " + name + " is missing");
-      if (!stream_chunks<v1::OutputChunk>(writer, *data, [&](v1::OutputChunk& c) { c.set_name(name); }))
+      if (!stream_chunks<v1::OutputChunk>(writer, *data,
+                                          [&](v1::OutputChunk& c) { c.set_name(name); }))
         return Status::OK;
     }
   return Status::OK;
@@ -213,7 +227,8 @@ Status FarmServiceImpl::FetchOutput(grpc::ServerContext*, const v1::FetchOutputR
 
 // ---- Workers ---------------------------------------------------------------------------
 
-Status WorkersServiceImpl::RegisterWorker(grpc::ServerContext*, const v1::RegisterWorkerRequest* req,
+Status WorkersServiceImpl::RegisterWorker(grpc::ServerContext*,
+                                          const v1::RegisterWorkerRequest* req,
                                           v1::RegisterWorkerResponse* resp) {
   std::string err;
   std::string id = jobs_->register_worker(req->name(), req->version(), req->cores(), &err);
@@ -226,7 +241,8 @@ Status WorkersServiceImpl::RegisterWorker(grpc::ServerContext*, const v1::Regist
   return Status::OK;
 }
 
-Status WorkersServiceImpl::LeaseBuckets(grpc::ServerContext*, const v1::LeaseRequest* req, v1::LeaseResponse* resp) {
+Status WorkersServiceImpl::LeaseBuckets(grpc::ServerContext*, const v1::LeaseRequest* req,
+                                        v1::LeaseResponse* resp) {
   bool unknown = false;
   auto g = jobs_->lease(req->worker_id(), req->max_buckets(), &unknown);
   if (unknown) return Status(StatusCode::NOT_FOUND, "unknown worker; register again");
@@ -252,15 +268,18 @@ Status WorkersServiceImpl::LeaseBuckets(grpc::ServerContext*, const v1::LeaseReq
   return Status::OK;
 }
 
-Status WorkersServiceImpl::Heartbeat(grpc::ServerContext*, const v1::HeartbeatRequest* req, v1::HeartbeatResponse* resp) {
+Status WorkersServiceImpl::Heartbeat(grpc::ServerContext*, const v1::HeartbeatRequest* req,
+                                     v1::HeartbeatResponse* resp) {
   bool unknown = false;
   std::vector<std::string> ids(req->lease_ids().begin(), req->lease_ids().end());
-  for (const auto& c : jobs_->heartbeat(req->worker_id(), ids, &unknown)) resp->add_cancelled_leases(c);
+  for (const auto& c : jobs_->heartbeat(req->worker_id(), ids, &unknown))
+    resp->add_cancelled_leases(c);
   resp->set_unknown_worker(unknown);
   return Status::OK;
 }
 
-Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext*, const v1::CompleteBucketRequest* req,
+Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext*,
+                                          const v1::CompleteBucketRequest* req,
                                           v1::CompleteBucketResponse* resp) {
   if (sha256_hex(req->tile()) != req->tile_digest())
     return Status(StatusCode::INVALID_ARGUMENT, "tile does not match its digest");
@@ -270,9 +289,11 @@ Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext*, const v1::Comple
   std::string err;
   auto tile = decode_tile(req->tile(), size_t(rect.width()) * rect.height(), &err);
   if (!tile) return Status(StatusCode::INVALID_ARGUMENT, "bad tile: " + err);
-  if (!(tile->rect == rect)) return Status(StatusCode::INVALID_ARGUMENT, "tile rectangle does not match the bucket");
+  if (!(tile->rect == rect))
+    return Status(StatusCode::INVALID_ARGUMENT, "tile rectangle does not match the bucket");
   // Durable before acknowledged.
-  auto path = tile_path(cfg_->data_dir, req->job_id(), req->frame(), req->bucket(), req->tile_digest());
+  auto path =
+      tile_path(cfg_->data_dir, req->job_id(), req->frame(), req->bucket(), req->tile_digest());
   std::error_code ec;
   if (!std::filesystem::exists(path, ec) && !write_file_durably(path, req->tile(), cfg_->fsync))
     return Status(StatusCode::INTERNAL, "cannot store tile");
@@ -283,7 +304,8 @@ Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext*, const v1::Comple
   return Status::OK;
 }
 
-Status WorkersServiceImpl::FailBucket(grpc::ServerContext*, const v1::FailBucketRequest* req, v1::FailBucketResponse*) {
+Status WorkersServiceImpl::FailBucket(grpc::ServerContext*, const v1::FailBucketRequest* req,
+                                      v1::FailBucketResponse*) {
   std::vector<int> buckets(req->buckets().begin(), req->buckets().end());
   jobs_->fail(req->worker_id(), req->lease_id(), req->job_id(), req->frame(), buckets,
               req->kind() == v1::FAILURE_SCENE, req->message());

@@ -25,9 +25,11 @@ class FarmServiceImpl final : public reyes::v1::Farm::Service {
                          v1::SubmitJobResponse*) override;
   grpc::Status WatchJob(grpc::ServerContext*, const v1::WatchJobRequest*,
                         grpc::ServerWriter<v1::JobStatus>*) override;
-  grpc::Status ListJobs(grpc::ServerContext*, const v1::ListJobsRequest*, v1::ListJobsResponse*) override;
+  grpc::Status ListJobs(grpc::ServerContext*, const v1::ListJobsRequest*,
+                        v1::ListJobsResponse*) override;
   grpc::Status GetJob(grpc::ServerContext*, const v1::GetJobRequest*, v1::JobStatus*) override;
-  grpc::Status CancelJob(grpc::ServerContext*, const v1::CancelJobRequest*, v1::CancelJobResponse*) override;
+  grpc::Status CancelJob(grpc::ServerContext*, const v1::CancelJobRequest*,
+                         v1::CancelJobResponse*) override;
   grpc::Status FetchOutput(grpc::ServerContext*, const v1::FetchOutputRequest*,
                            grpc::ServerWriter<v1::OutputChunk>*) override;
 
@@ -45,11 +47,14 @@ class WorkersServiceImpl final : public reyes::v1::Workers::Service {
 
   grpc::Status RegisterWorker(grpc::ServerContext*, const v1::RegisterWorkerRequest*,
                               v1::RegisterWorkerResponse*) override;
-  grpc::Status LeaseBuckets(grpc::ServerContext*, const v1::LeaseRequest*, v1::LeaseResponse*) override;
-  grpc::Status Heartbeat(grpc::ServerContext*, const v1::HeartbeatRequest*, v1::HeartbeatResponse*) override;
+  grpc::Status LeaseBuckets(grpc::ServerContext*, const v1::LeaseRequest*,
+                            v1::LeaseResponse*) override;
+  grpc::Status Heartbeat(grpc::ServerContext*, const v1::HeartbeatRequest*,
+                         v1::HeartbeatResponse*) override;
   grpc::Status CompleteBucket(grpc::ServerContext*, const v1::CompleteBucketRequest*,
                               v1::CompleteBucketResponse*) override;
-  grpc::Status FailBucket(grpc::ServerContext*, const v1::FailBucketRequest*, v1::FailBucketResponse*) override;
+  grpc::Status FailBucket(grpc::ServerContext*, const v1::FailBucketRequest*,
+                          v1::FailBucketResponse*) override;
   grpc::Status GetBlobs(grpc::ServerContext*, const v1::GetBlobsRequest*,
                         grpc::ServerWriter<v1::BlobChunk>*) override;
 

@@ -41,7 +41,8 @@ std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& 
                                                    const std::string& stem) {
   std::map<std::string, int> uses;
   for (const auto& f : frames)
-    for (const auto& d : displays_of(f.spec, stem)) ++uses[std::filesystem::path(d.name).filename().string()];
+    for (const auto& d : displays_of(f.spec, stem))
+      ++uses[std::filesystem::path(d.name).filename().string()];
   std::vector<std::vector<std::string>> out;
   for (const auto& f : frames) {
     std::vector<std::string> names;
@@ -61,16 +62,19 @@ std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& 
   return out;
 }
 
-std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const JobRec& job, int frame) {
+std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const JobRec& job,
+                                     int frame) {
   const FrameRec& fr = job.frames.at(frame);
   FrameImage image(fr.spec.image);
   for (size_t k = 0; k < fr.buckets.size(); ++k) {
     const BucketRec& b = fr.buckets[k];
-    auto bytes = read_whole_file(tile_path(data_dir, job.id, frame, static_cast<int>(k), b.tile_digest));
+    auto bytes =
+        read_whole_file(tile_path(data_dir, job.id, frame, static_cast<int>(k), b.tile_digest));
     if (!bytes) throw std::runtime_error("tile of bucket " + std::to_string(k) + " is missing");
     std::string err;
     auto tile = decode_tile(*bytes, size_t(b.rect.width()) * b.rect.height(), &err);
-    if (!tile || !(tile->rect == b.rect)) throw std::runtime_error("tile of bucket " + std::to_string(k) + ": " + err);
+    if (!tile || !(tile->rect == b.rect))
+      throw std::runtime_error("tile of bucket " + std::to_string(k) + ": " + err);
     image.place(*tile);
   }
   std::string stem = std::filesystem::path(job.manifest.scene).stem().string();

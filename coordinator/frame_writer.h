@@ -20,7 +20,8 @@ std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& 
 
 // Returns the names written; throws std::runtime_error when a tile is missing or corrupt
 // or an image cannot be written.
-std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const JobRec& job, int frame);
+std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const JobRec& job,
+                                     int frame);
 
 // The scene's Display names of a frame (a default when it has none), in order.
 std::vector<std::string> display_paths(const FrameSpec& f, const std::string& scene_stem);

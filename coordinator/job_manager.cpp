@@ -1,21 +1,26 @@
 #include "coordinator/job_manager.h"
 
-#include "common/reyes/frame_renderer.h"
-
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <random>
 
+#include "common/reyes/frame_renderer.h"
+
 namespace reyes {
 
 const char* job_state_name(JobState s) {
   switch (s) {
-    case JobState::Queued: return "queued";
-    case JobState::Running: return "running";
-    case JobState::Done: return "done";
-    case JobState::Failed: return "failed";
-    case JobState::Cancelled: return "cancelled";
+    case JobState::Queued:
+      return "queued";
+    case JobState::Running:
+      return "running";
+    case JobState::Done:
+      return "done";
+    case JobState::Failed:
+      return "failed";
+    case JobState::Cancelled:
+      return "cancelled";
   }
   return "?";
 }
@@ -23,7 +28,8 @@ const char* job_state_name(JobState s) {
 JobManager::JobManager(SchedulerConfig cfg, JobStore* store, Clock clock, std::string version)
     : cfg_(cfg), store_(store), now_(std::move(clock)), version_(std::move(version)) {
   std::random_device rd;
-  next_id_ = (static_cast<unsigned long long>(rd()) << 20) ^ static_cast<unsigned long long>(now_() * 1000);
+  next_id_ = (static_cast<unsigned long long>(rd()) << 20) ^
+             static_cast<unsigned long long>(now_() * 1000);
 }
 
 JobRec* JobManager::find_locked(const std::string& id) {
@@ -39,7 +45,8 @@ static std::vector<FrameRec> make_frames(std::vector<FrameSpec> specs, int bucke
     if (bucket_size > 0) spec.bucket_w = spec.bucket_h = bucket_size;
     if (!output_override.empty()) {
       // Like `reyes render -o`: the first display goes to this name, its format by extension.
-      if (spec.options.displays.empty()) spec.options.displays.push_back(DisplaySpec{"", "file", "rgba", {}, {}});
+      if (spec.options.displays.empty())
+        spec.options.displays.push_back(DisplaySpec{"", "file", "rgba", {}, {}});
       spec.options.displays[0].name = output_override;
       spec.options.displays[0].type = "file";
     }
@@ -56,8 +63,8 @@ static std::vector<FrameRec> make_frames(std::vector<FrameSpec> specs, int bucke
 }
 
 std::string JobManager::submit(const std::string& name, int priority, const Manifest& manifest,
-                               int bucket_size, std::vector<FrameSpec> frames, const std::string& error,
-                               const std::string& output_override) {
+                               int bucket_size, std::vector<FrameSpec> frames,
+                               const std::string& error, const std::string& output_override) {
   std::lock_guard lock(mu_);
   JobRec j;
   char buf[32];
@@ -146,7 +153,8 @@ std::optional<JobRec> JobManager::job(const std::string& id) const {
   return std::nullopt;
 }
 
-bool JobManager::with_job(const std::string& id, const std::function<void(const JobRec&, int)>& fn) const {
+bool JobManager::with_job(const std::string& id,
+                          const std::function<void(const JobRec&, int)>& fn) const {
   std::lock_guard lock(mu_);
   for (const auto& j : jobs_)
     if (j.id == id) {
@@ -159,7 +167,8 @@ bool JobManager::with_job(const std::string& id, const std::function<void(const 
   return false;
 }
 
-std::optional<PixelRect> JobManager::bucket_rect(const std::string& id, int frame, int bucket) const {
+std::optional<PixelRect> JobManager::bucket_rect(const std::string& id, int frame,
+                                                 int bucket) const {
   std::lock_guard lock(mu_);
   for (const auto& j : jobs_)
     if (j.id == id) {
@@ -240,7 +249,8 @@ std::optional<LeaseGrant> JobManager::lease(const std::string& worker_id, int ma
       lease.frame = static_cast<int>(f);
       lease.deadline = now_() + cfg_.lease_seconds;
       LeaseGrant g;
-      for (size_t k = first; k < fr.buckets.size() && (int)lease.buckets.size() < max_buckets; ++k) {
+      for (size_t k = first; k < fr.buckets.size() && (int)lease.buckets.size() < max_buckets;
+           ++k) {
         if (!eligible(fr.buckets[k])) break;
         fr.buckets[k].state = BucketState::Leased;
         fr.buckets[k].lease_id = lease.id;
@@ -302,8 +312,9 @@ void JobManager::release_lease_locked(const LeaseRec& lease, bool count_attempt)
     if (store_) store_->set_bucket_attempts(j->id, lease.frame, k, b.attempts);
     if (b.attempts >= cfg_.max_attempts) {
       fail_job_locked(*j, "bucket " + std::to_string(k) + " of frame " +
-                              std::to_string(fr.spec.number) + " failed " + std::to_string(b.attempts) +
-                              " times (limit " + std::to_string(cfg_.max_attempts) + ")");
+                              std::to_string(fr.spec.number) + " failed " +
+                              std::to_string(b.attempts) + " times (limit " +
+                              std::to_string(cfg_.max_attempts) + ")");
       return;
     }
   }
@@ -333,9 +344,10 @@ CompleteResult JobManager::complete(const std::string& worker_id, const std::str
   auto& b = fr.buckets[bucket];
   if (b.state == BucketState::Done) {
     if (b.tile_digest != digest) {
-      spdlog::error("job {} frame {} bucket {}: worker {} sent a tile with digest {} but {} is stored; "
-                    "marking the worker suspect", job_id, fr.spec.number, bucket, worker_id, digest,
-                    b.tile_digest);
+      spdlog::error(
+          "job {} frame {} bucket {}: worker {} sent a tile with digest {} but {} is stored; "
+          "marking the worker suspect",
+          job_id, fr.spec.number, bucket, worker_id, digest, b.tile_digest);
       if (auto w = workers_.find(worker_id); w != workers_.end()) w->second.suspect = true;
       r.reason = "duplicate tile differs from the stored one";
     } else {
@@ -362,9 +374,9 @@ CompleteResult JobManager::complete(const std::string& worker_id, const std::str
   return r;
 }
 
-void JobManager::fail(const std::string& worker_id, const std::string& lease_id, const std::string& job_id,
-                      int frame, const std::vector<int>& buckets, bool scene_error,
-                      const std::string& message) {
+void JobManager::fail(const std::string& worker_id, const std::string& lease_id,
+                      const std::string& job_id, int frame, const std::vector<int>& buckets,
+                      bool scene_error, const std::string& message) {
   std::lock_guard lock(mu_);
   JobRec* j = find_locked(job_id);
   if (!j || job_finished(j->state)) return;
@@ -372,7 +384,8 @@ void JobManager::fail(const std::string& worker_id, const std::string& lease_id,
     fail_job_locked(*j, message);
     return;
   }
-  spdlog::warn("worker {} failed {} buckets of job {}: {}", worker_id, buckets.size(), job_id, message);
+  spdlog::warn("worker {} failed {} buckets of job {}: {}", worker_id, buckets.size(), job_id,
+               message);
   j->worker_failures[worker_id] += static_cast<int>(buckets.size());
   auto it = leases_.find(lease_id);
   if (it == leases_.end()) return;
@@ -407,7 +420,8 @@ void JobManager::finish_if_done_locked(JobRec& j) {
   touch_locked();
 }
 
-void JobManager::frame_written(const std::string& job_id, int frame, const std::vector<std::string>& outputs) {
+void JobManager::frame_written(const std::string& job_id, int frame,
+                               const std::vector<std::string>& outputs) {
   std::lock_guard lock(mu_);
   JobRec* j = find_locked(job_id);
   if (!j || frame < 0 || frame >= (int)j->frames.size()) return;
@@ -435,7 +449,8 @@ int JobManager::expire() {
     }
   }
   for (auto it = workers_.begin(); it != workers_.end();)
-    it = (t - it->second.last_seen > cfg_.worker_timeout_seconds) ? workers_.erase(it) : std::next(it);
+    it = (t - it->second.last_seen > cfg_.worker_timeout_seconds) ? workers_.erase(it)
+                                                                  : std::next(it);
   if (expired) touch_locked();
   return expired;
 }

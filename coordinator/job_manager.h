@@ -14,10 +14,10 @@
 namespace reyes {
 
 struct SchedulerConfig {
-  double lease_seconds = 10.0;        // a lease expires without heartbeats after this
+  double lease_seconds = 10.0;           // a lease expires without heartbeats after this
   double worker_timeout_seconds = 15.0;  // a silent worker is forgotten after this
-  int max_attempts = 4;               // tries of one bucket before the job fails
-  int max_worker_failures = 3;        // failures of one worker on one job before it is kept off
+  int max_attempts = 4;                  // tries of one bucket before the job fails
+  int max_worker_failures = 3;           // failures of one worker on one job before it is kept off
   int max_buckets_per_lease = 32;
 };
 
@@ -37,7 +37,8 @@ class JobManager {
                      int bucket_size, std::vector<FrameSpec> frames, const std::string& error,
                      const std::string& output_override = "");
   // Re-creates a stored job after a restart (frames from analysing its scene again).
-  void restore(const JobStore::StoredJob& stored, std::vector<FrameSpec> frames, const std::string& error);
+  void restore(const JobStore::StoredJob& stored, std::vector<FrameSpec> frames,
+               const std::string& error);
   bool cancel(const std::string& job_id);
   std::optional<JobRec> job(const std::string& job_id) const;
   // Calls fn(job, workers_busy) under the lock, without copying the job; false if unknown.
@@ -49,15 +50,18 @@ class JobManager {
   // Workers.
   std::string register_worker(const std::string& name, const std::string& version, int cores,
                               std::string* error);
-  std::optional<LeaseGrant> lease(const std::string& worker_id, int max_buckets, bool* unknown_worker);
+  std::optional<LeaseGrant> lease(const std::string& worker_id, int max_buckets,
+                                  bool* unknown_worker);
   std::vector<std::string> heartbeat(const std::string& worker_id,
-                                     const std::vector<std::string>& lease_ids, bool* unknown_worker);
+                                     const std::vector<std::string>& lease_ids,
+                                     bool* unknown_worker);
   // The tile must already be durable (its file written) when this is called.
   CompleteResult complete(const std::string& worker_id, const std::string& lease_id,
                           const std::string& job_id, int frame, int bucket,
                           const std::string& tile_digest, long long grids_again);
   void fail(const std::string& worker_id, const std::string& lease_id, const std::string& job_id,
-            int frame, const std::vector<int>& buckets, bool scene_error, const std::string& message);
+            int frame, const std::vector<int>& buckets, bool scene_error,
+            const std::string& message);
   void frame_written(const std::string& job_id, int frame, const std::vector<std::string>& outputs);
 
   // Expires leases and forgets silent workers; returns the number of leases expired.

@@ -61,13 +61,16 @@ JobStore::JobStore(const std::filesystem::path& db_path, bool fsync) {
   sqlite3_busy_timeout(db_, 5000);
   exec("PRAGMA journal_mode=WAL");
   exec(fsync ? "PRAGMA synchronous=FULL" : "PRAGMA synchronous=NORMAL");
-  exec("CREATE TABLE IF NOT EXISTS jobs (id TEXT PRIMARY KEY, name TEXT, priority INTEGER, "
-       "seq INTEGER, state INTEGER, error TEXT, manifest TEXT, bucket_size INTEGER, started REAL, "
-       "finished REAL, output_override TEXT)");
-  exec("CREATE TABLE IF NOT EXISTS buckets (job TEXT, frame INTEGER, bucket INTEGER, state INTEGER, "
-       "attempts INTEGER, digest TEXT, PRIMARY KEY (job, frame, bucket))");
-  exec("CREATE TABLE IF NOT EXISTS frames (job TEXT, frame INTEGER, outputs TEXT, "
-       "PRIMARY KEY (job, frame))");
+  exec(
+      "CREATE TABLE IF NOT EXISTS jobs (id TEXT PRIMARY KEY, name TEXT, priority INTEGER, "
+      "seq INTEGER, state INTEGER, error TEXT, manifest TEXT, bucket_size INTEGER, started REAL, "
+      "finished REAL, output_override TEXT)");
+  exec(
+      "CREATE TABLE IF NOT EXISTS buckets (job TEXT, frame INTEGER, bucket INTEGER, state INTEGER, "
+      "attempts INTEGER, digest TEXT, PRIMARY KEY (job, frame, bucket))");
+  exec(
+      "CREATE TABLE IF NOT EXISTS frames (job TEXT, frame INTEGER, outputs TEXT, "
+      "PRIMARY KEY (job, frame))");
 }
 
 JobStore::~JobStore() { sqlite3_close(db_); }
@@ -86,9 +89,17 @@ void JobStore::insert_job(const JobRec& j) {
   exec("BEGIN");
   try {
     Stmt s(db_, "INSERT OR REPLACE INTO jobs VALUES (?,?,?,?,?,?,?,?,?,?,?)");
-    s.bind(1, j.id).bind(2, j.name).bind(3, (long long)j.priority).bind(4, j.seq)
-        .bind(5, (long long)j.state).bind(6, j.error).bind(7, j.manifest.serialize())
-        .bind(8, (long long)j.bucket_size).bind(9, j.started).bind(10, j.finished).bind(11, j.output_override);
+    s.bind(1, j.id)
+        .bind(2, j.name)
+        .bind(3, (long long)j.priority)
+        .bind(4, j.seq)
+        .bind(5, (long long)j.state)
+        .bind(6, j.error)
+        .bind(7, j.manifest.serialize())
+        .bind(8, (long long)j.bucket_size)
+        .bind(9, j.started)
+        .bind(10, j.finished)
+        .bind(11, j.output_override);
     s.run(db_);
     Stmt b(db_, "INSERT OR REPLACE INTO buckets VALUES (?,?,?,0,0,'')");
     for (size_t f = 0; f < j.frames.size(); ++f)
@@ -106,11 +117,16 @@ void JobStore::insert_job(const JobRec& j) {
 void JobStore::update_job(const JobRec& j) {
   std::lock_guard lock(mu_);
   Stmt s(db_, "UPDATE jobs SET state=?, error=?, started=?, finished=? WHERE id=?");
-  s.bind(1, (long long)j.state).bind(2, j.error).bind(3, j.started).bind(4, j.finished).bind(5, j.id);
+  s.bind(1, (long long)j.state)
+      .bind(2, j.error)
+      .bind(3, j.started)
+      .bind(4, j.finished)
+      .bind(5, j.id);
   s.run(db_);
 }
 
-void JobStore::set_bucket_done(const std::string& job, int frame, int bucket, const std::string& digest) {
+void JobStore::set_bucket_done(const std::string& job, int frame, int bucket,
+                               const std::string& digest) {
   std::lock_guard lock(mu_);
   Stmt s(db_, "UPDATE buckets SET state=2, digest=? WHERE job=? AND frame=? AND bucket=?");
   s.bind(1, digest).bind(2, job).bind(3, (long long)frame).bind(4, (long long)bucket);
@@ -124,7 +140,8 @@ void JobStore::set_bucket_attempts(const std::string& job, int frame, int bucket
   s.run(db_);
 }
 
-void JobStore::set_frame_written(const std::string& job, int frame, const std::vector<std::string>& outputs) {
+void JobStore::set_frame_written(const std::string& job, int frame,
+                                 const std::vector<std::string>& outputs) {
   std::lock_guard lock(mu_);
   Stmt s(db_, "INSERT OR REPLACE INTO frames VALUES (?,?,?)");
   s.bind(1, job).bind(2, (long long)frame).bind(3, join_lines(outputs));
@@ -136,8 +153,10 @@ std::vector<JobStore::StoredJob> JobStore::load_all() {
   std::vector<StoredJob> out;
   std::map<std::string, size_t> index;
   {
-    Stmt s(db_, "SELECT id, name, priority, seq, state, error, manifest, bucket_size, started, finished, output_override "
-                "FROM jobs ORDER BY seq");
+    Stmt s(db_,
+           "SELECT id, name, priority, seq, state, error, manifest, bucket_size, started, "
+           "finished, output_override "
+           "FROM jobs ORDER BY seq");
     while (sqlite3_step(s.s) == SQLITE_ROW) {
       StoredJob sj;
       sj.job.id = s.text(0);
@@ -161,7 +180,8 @@ std::vector<JobStore::StoredJob> JobStore::load_all() {
       auto it = index.find(s.text(0));
       if (it == index.end()) continue;
       out[it->second].buckets.push_back({sqlite3_column_int(s.s, 1), sqlite3_column_int(s.s, 2),
-                                         sqlite3_column_int(s.s, 3), sqlite3_column_int(s.s, 4), s.text(5)});
+                                         sqlite3_column_int(s.s, 3), sqlite3_column_int(s.s, 4),
+                                         s.text(5)});
     }
   }
   {
@@ -169,7 +189,8 @@ std::vector<JobStore::StoredJob> JobStore::load_all() {
     while (sqlite3_step(s.s) == SQLITE_ROW) {
       auto it = index.find(s.text(0));
       if (it == index.end()) continue;
-      out[it->second].written_frames.push_back({sqlite3_column_int(s.s, 1), split_lines(s.text(2))});
+      out[it->second].written_frames.push_back(
+          {sqlite3_column_int(s.s, 1), split_lines(s.text(2))});
     }
   }
   return out;

@@ -26,7 +26,8 @@ class JobStore {
   void update_job(const JobRec& job);  // state, error, outputs
   void set_bucket_done(const std::string& job, int frame, int bucket, const std::string& digest);
   void set_bucket_attempts(const std::string& job, int frame, int bucket, int attempts);
-  void set_frame_written(const std::string& job, int frame, const std::vector<std::string>& outputs);
+  void set_frame_written(const std::string& job, int frame,
+                         const std::vector<std::string>& outputs);
 
   struct StoredBucket {
     int frame, bucket, state, attempts;

@@ -53,7 +53,7 @@ struct JobRec {
   JobState state = JobState::Queued;
   std::string error;
   Manifest manifest;
-  int bucket_size = 0;  // 0: the scene's
+  int bucket_size = 0;          // 0: the scene's
   std::string output_override;  // first Display's file name, when the client chose one
   std::vector<FrameRec> frames;
   std::map<std::string, int> worker_failures;  // worker id -> failed buckets

@@ -1,7 +1,7 @@
 // reyes-coordinator: accepts jobs, leases buckets to workers, stitches and writes frames.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <thread>
 
@@ -16,13 +16,19 @@ int main(int argc, char** argv) {
   CLI::App app{"reyes-coordinator: the render farm's coordinator"};
   reyes::CoordinatorConfig cfg;
   std::string data_dir;
-  app.add_option("--listen", cfg.listen, "address to serve on (host:port; port 0 picks one)")->capture_default_str();
+  app.add_option("--listen", cfg.listen, "address to serve on (host:port; port 0 picks one)")
+      ->capture_default_str();
   app.add_option("--data-dir", data_dir, "folder for jobs, tiles, blobs and outputs")->required();
-  app.add_option("--lease-timeout", cfg.scheduler.lease_seconds, "seconds before an unrenewed lease expires")
-      ->capture_default_str()->check(CLI::Range(0.2, 3600.0));
-  app.add_option("--max-attempts", cfg.scheduler.max_attempts, "tries of one bucket before its job fails")
-      ->capture_default_str()->check(CLI::Range(1, 100));
-  app.add_flag("--fsync", cfg.fsync, "fsync every tile and commit: survive a machine crash, not only a killed process");
+  app.add_option("--lease-timeout", cfg.scheduler.lease_seconds,
+                 "seconds before an unrenewed lease expires")
+      ->capture_default_str()
+      ->check(CLI::Range(0.2, 3600.0));
+  app.add_option("--max-attempts", cfg.scheduler.max_attempts,
+                 "tries of one bucket before its job fails")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  app.add_flag("--fsync", cfg.fsync,
+               "fsync every tile and commit: survive a machine crash, not only a killed process");
   std::string port_file;
   app.add_option("--port-file", port_file, "write the chosen port to this file once listening");
   app.set_version_flag("--version", std::string("reyes-coordinator ") + REYES_VERSION);

@@ -38,7 +38,8 @@ TEST(Sha256, KnownVector) {
 struct TempDir {
   std::filesystem::path p;
   TempDir() {
-    p = std::filesystem::temp_directory_path() / ("reyes_bundle_test_" + std::to_string(::getpid()));
+    p = std::filesystem::temp_directory_path() /
+        ("reyes_bundle_test_" + std::to_string(::getpid()));
     std::filesystem::remove_all(p);
     std::filesystem::create_directories(p);
   }
@@ -65,8 +66,10 @@ TEST(BlobStore, VerifiesDigestsAndEvicts) {
 
 TEST(Bundle, PacksReferencedArchivesAndNothingOutside) {
   TempDir t;
-  t.write("scene/main.rib", "WorldBegin\nReadArchive \"parts/a.rib\"\nReadArchive \"../outside.rib\"\n"
-                            "ReadArchive \"inline\"\nProcedural \"DelayedReadArchive\" [\"parts/b.rib\"] [0 1 0 1 0 1]\nWorldEnd\n");
+  t.write("scene/main.rib",
+          "WorldBegin\nReadArchive \"parts/a.rib\"\nReadArchive \"../outside.rib\"\n"
+          "ReadArchive \"inline\"\nProcedural \"DelayedReadArchive\" [\"parts/b.rib\"] [0 1 0 1 0 "
+          "1]\nWorldEnd\n");
   t.write("scene/parts/a.rib", "ReadArchive \"c.rib\"\n");
   t.write("scene/parts/c.rib", "Sphere 1 -1 1 360\n");
   t.write("scene/parts/b.rib", "Sphere 1 -1 1 360\n");
@@ -77,7 +80,8 @@ TEST(Bundle, PacksReferencedArchivesAndNothingOutside) {
   EXPECT_EQ(b.manifest.scene, "main.rib");
   std::set<std::string> paths;
   for (const auto& f : b.manifest.files) paths.insert(f.path);
-  EXPECT_EQ(paths, (std::set<std::string>{"main.rib", "parts/a.rib", "parts/b.rib", "parts/c.rib"}));
+  EXPECT_EQ(paths,
+            (std::set<std::string>{"main.rib", "parts/a.rib", "parts/b.rib", "parts/c.rib"}));
   // Materialize into a fresh folder from a blob store.
   BlobStore store(t.p / "blobs");
   for (const auto& [d, data] : b.blobs) ASSERT_TRUE(store.put(d, data, &err));

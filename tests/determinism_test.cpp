@@ -64,8 +64,8 @@ TEST(Determinism, SameBytesForAnyBucketSizeAndThreadCount) {
           ++count;
         }
       EXPECT_EQ(count, 0u) << "threads " << threads << " bucket " << bucket << ": first at pixel "
-                           << (first / 4) % 160 << "," << (first / 4) / 160 << " channel " << first % 4
-                           << ": " << (first < px.size() ? px[first] : 0) << " vs "
+                           << (first / 4) % 160 << "," << (first / 4) / 160 << " channel "
+                           << first % 4 << ": " << (first < px.size() ? px[first] : 0) << " vs "
                            << (first < px.size() ? reference[first] : 0);
     }
 }

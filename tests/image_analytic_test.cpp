@@ -38,8 +38,9 @@ TEST(AnalyticImage, ConstantDiskCoverageIsPiRSquared) {
 TEST(AnalyticImage, CoverageHoldsForEveryFilter) {
   for (const char* f : {"\"gaussian\" 2 2", "\"triangle\" 2 2", "\"catmull-rom\" 4 4",
                         "\"sinc\" 4 4", "\"mitchell\" 4 4"}) {
-    std::string rib = std::string(kOrtho200) + "PixelSamples 4 4\nPixelFilter " + f +
-                      "\nWorldBegin\nSurface \"constant\"\nTranslate 0 0 5\nDisk 0 50 360\nWorldEnd\n";
+    std::string rib =
+        std::string(kOrtho200) + "PixelSamples 4 4\nPixelFilter " + f +
+        "\nWorldBegin\nSurface \"constant\"\nTranslate 0 0 5\nDisk 0 50 360\nWorldEnd\n";
     auto out = render_text(rib);
     double coverage = 0;
     for (int y = 0; y < 200; ++y)
@@ -50,10 +51,11 @@ TEST(AnalyticImage, CoverageHoldsForEveryFilter) {
 
 TEST(AnalyticImage, MatteSphereFollowsLambert) {
   // Light arrives along (-1,-1,2)/sqrt(6), so L = (1,1,-2)/sqrt(6); Kd = 1, no ambient.
-  std::string rib = std::string(kOrtho200) +
-                    "PixelSamples 4 4\nPixelFilter \"box\" 1 1\nWorldBegin\n"
-                    "LightSource \"distantlight\" 1 \"from\" [0 0 0] \"to\" [-1 -1 2]\n"
-                    "Surface \"matte\" \"Ka\" 0 \"Kd\" 1\nTranslate 0 0 200\nSphere 90 -90 90 360\nWorldEnd\n";
+  std::string rib =
+      std::string(kOrtho200) +
+      "PixelSamples 4 4\nPixelFilter \"box\" 1 1\nWorldBegin\n"
+      "LightSource \"distantlight\" 1 \"from\" [0 0 0] \"to\" [-1 -1 2]\n"
+      "Surface \"matte\" \"Ka\" 0 \"Kd\" 1\nTranslate 0 0 200\nSphere 90 -90 90 360\nWorldEnd\n";
   auto out = render_text(rib);
   const Vec3 L = glm::normalize(Vec3(1, 1, -2));
   int checked = 0;
@@ -74,12 +76,13 @@ TEST(AnalyticImage, MatteSphereFollowsLambert) {
 }
 
 TEST(AnalyticImage, ThreeHalfOpaqueLayersCompositeExactly) {
-  std::string rib = std::string(kOrtho200) +
-                    "PixelSamples 2 2\nPixelFilter \"box\" 1 1\nWorldBegin\nSurface \"constant\"\n"
-                    "Opacity 0.5 0.5 0.5\n"
-                    "Color 0 0 1\nPolygon \"P\" [-50 -50 3  50 -50 3  50 50 3  -50 50 3]\n"
-                    "Color 1 0 0\nPolygon \"P\" [-50 -50 1  50 -50 1  50 50 1  -50 50 1]\n"
-                    "Color 0 1 0\nPolygon \"P\" [-50 -50 2  50 -50 2  50 50 2  -50 50 2]\nWorldEnd\n";
+  std::string rib =
+      std::string(kOrtho200) +
+      "PixelSamples 2 2\nPixelFilter \"box\" 1 1\nWorldBegin\nSurface \"constant\"\n"
+      "Opacity 0.5 0.5 0.5\n"
+      "Color 0 0 1\nPolygon \"P\" [-50 -50 3  50 -50 3  50 50 3  -50 50 3]\n"
+      "Color 1 0 0\nPolygon \"P\" [-50 -50 1  50 -50 1  50 50 1  -50 50 1]\n"
+      "Color 0 1 0\nPolygon \"P\" [-50 -50 2  50 -50 2  50 50 2  -50 50 2]\nWorldEnd\n";
   auto out = render_text(rib);
   EXPECT_TRUE(out.frame.stats.used_fragments);
   for (int y = 60; y < 140; y += 7)
@@ -92,8 +95,9 @@ TEST(AnalyticImage, ThreeHalfOpaqueLayersCompositeExactly) {
 }
 
 TEST(AnalyticImage, OpaqueScenesSkipTheABuffer) {
-  std::string rib = std::string(kOrtho200) +
-                    "WorldBegin\nSurface \"constant\"\nTranslate 0 0 5\nSphere 40 -40 40 360\nWorldEnd\n";
+  std::string rib =
+      std::string(kOrtho200) +
+      "WorldBegin\nSurface \"constant\"\nTranslate 0 0 5\nSphere 40 -40 40 360\nWorldEnd\n";
   auto out = render_text(rib);
   EXPECT_FALSE(out.frame.stats.used_fragments);
   EXPECT_GT(out.frame.stats.sample_hits, 0u);
@@ -121,7 +125,8 @@ TEST(AnalyticImage, ClippingPlanesCutDepth) {
 TEST(AnalyticImage, SidesOneCullsBackFaces) {
   // The sphere's normals point outward; seen from inside, Sides 1 shows nothing.
   std::string rib = std::string(kOrtho200) +
-                    "WorldBegin\nSurface \"constant\"\nSides 1\nTranslate 0 0 100\nSphere 40 -40 40 360\nWorldEnd\n";
+                    "WorldBegin\nSurface \"constant\"\nSides 1\nTranslate 0 0 100\nSphere 40 -40 "
+                    "40 360\nWorldEnd\n";
   auto out = render_text(rib);
   EXPECT_FLOAT_EQ(pixel(out.frame.image, 100, 100, 3), 1.0f);  // front half is seen
   std::string inside = std::string(kOrtho200) +

@@ -1,11 +1,11 @@
 // The coordinator's scheduling logic with an injected clock, and its SQLite store.
 #include "coordinator/job_manager.h"
 
-#include "common/reyes/frame_renderer.h"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
+
+#include "common/reyes/frame_renderer.h"
 
 namespace reyes {
 namespace {
@@ -22,7 +22,8 @@ struct Fixture : ::testing::Test {
     cfg.max_attempts = 3;
     cfg.max_worker_failures = 2;
     cfg.max_buckets_per_lease = 4;
-    jm = std::make_unique<JobManager>(cfg, nullptr, [this] { return now; }, kVersion);
+    jm = std::make_unique<JobManager>(
+        cfg, nullptr, [this] { return now; }, kVersion);
   }
   static std::vector<FrameSpec> frames(int n, int w = 64, int h = 32, int bucket = 16) {
     std::vector<FrameSpec> out;
@@ -40,7 +41,9 @@ struct Fixture : ::testing::Test {
     return jm->register_worker(name, kVersion, 2, &err);
   }
   void finish_lease(const std::string& w, const LeaseGrant& g) {
-    for (const auto& [k, r] : g.buckets) EXPECT_TRUE(jm->complete(w, g.lease_id, g.job_id, g.frame, k, "d" + std::to_string(k), 0).accepted);
+    for (const auto& [k, r] : g.buckets)
+      EXPECT_TRUE(
+          jm->complete(w, g.lease_id, g.job_id, g.frame, k, "d" + std::to_string(k), 0).accepted);
   }
 };
 
@@ -175,14 +178,17 @@ TEST_F(Fixture, BucketSizeOverride) {
 }
 
 TEST(JobStore, RestartKeepsFinishedBuckets) {
-  auto dir = std::filesystem::temp_directory_path() / ("reyes_store_test_" + std::to_string(::getpid()));
+  auto dir =
+      std::filesystem::temp_directory_path() / ("reyes_store_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   double now = 50;
   std::string job;
   {
     JobStore store(dir / "c.db");
-    JobManager jm({}, &store, [&] { return now; }, kVersion);
-    job = jm.submit("j", 3, Manifest{"s.rib", {{"s.rib", std::string(64, 'a'), 10}}}, 0, Fixture::frames(1, 32, 16), "");
+    JobManager jm(
+        {}, &store, [&] { return now; }, kVersion);
+    job = jm.submit("j", 3, Manifest{"s.rib", {{"s.rib", std::string(64, 'a'), 10}}}, 0,
+                    Fixture::frames(1, 32, 16), "");
     std::string err;
     std::string w = jm.register_worker("a", kVersion, 1, &err);
     auto g = jm.lease(w, 1, nullptr);
@@ -195,7 +201,8 @@ TEST(JobStore, RestartKeepsFinishedBuckets) {
   ASSERT_EQ(stored.size(), 1u);
   EXPECT_EQ(stored[0].job.priority, 3);
   EXPECT_EQ(stored[0].job.manifest.scene, "s.rib");
-  JobManager jm({}, &store, [&] { return now; }, kVersion);
+  JobManager jm(
+      {}, &store, [&] { return now; }, kVersion);
   jm.restore(stored[0], Fixture::frames(1, 32, 16), "");
   auto j = jm.job(job);
   ASSERT_TRUE(j);

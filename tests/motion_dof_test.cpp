@@ -70,8 +70,10 @@ TEST(MotionBlur, StaticSceneIsTheSameWithAnOpenShutter) {
 
 TEST(MotionBlur, ClosedShutterRendersTheFirstTimeKey) {
   std::string rib =
-      "Format 100 10 1\nProjection \"orthographic\"\nScreenWindow -50 50 -5 5\nPixelFilter \"box\" 1 1\n"
-      "WorldBegin\nSurface \"constant\"\nMotionBegin [0 1]\nTranslate -20 0 5\nTranslate 20 0 5\nMotionEnd\n"
+      "Format 100 10 1\nProjection \"orthographic\"\nScreenWindow -50 50 -5 5\nPixelFilter \"box\" "
+      "1 1\n"
+      "WorldBegin\nSurface \"constant\"\nMotionBegin [0 1]\nTranslate -20 0 5\nTranslate 20 0 "
+      "5\nMotionEnd\n"
       "Polygon \"P\" [-5 -10 0  5 -10 0  5 10 0  -5 10 0]\nWorldEnd\n";
   auto out = render_text(rib);
   EXPECT_FLOAT_EQ(pixel(out.frame.image, 30, 5, 3), 1.0f);  // at x = -20
@@ -81,21 +83,24 @@ TEST(MotionBlur, ClosedShutterRendersTheFirstTimeKey) {
 TEST(MotionBlur, CameraMotionMovesEverything) {
   std::string rib =
       "Format 100 10 1\nProjection \"orthographic\"\nScreenWindow -50 50 -5 5\nPixelSamples 8 8\n"
-      "PixelFilter \"box\" 1 1\nShutter 0 1\nMotionBegin [0 1]\nTranslate 0 0 5\nTranslate 20 0 5\nMotionEnd\n"
-      "WorldBegin\nSurface \"constant\"\nPolygon \"P\" [-5 -10 0  5 -10 0  5 10 0  -5 10 0]\nWorldEnd\n";
+      "PixelFilter \"box\" 1 1\nShutter 0 1\nMotionBegin [0 1]\nTranslate 0 0 5\nTranslate 20 0 "
+      "5\nMotionEnd\n"
+      "WorldBegin\nSurface \"constant\"\nPolygon \"P\" [-5 -10 0  5 -10 0  5 10 0  -5 10 "
+      "0]\nWorldEnd\n";
   auto out = render_text(rib);
   double total = 0;
   for (int x = 0; x < 100; ++x) total += pixel(out.frame.image, x, 5, 3);
-  EXPECT_NEAR(total, 10.0, 0.3);                               // coverage is kept
-  EXPECT_GT(pixel(out.frame.image, 62, 5, 3), 0.1f);           // smeared to the right
+  EXPECT_NEAR(total, 10.0, 0.3);                      // coverage is kept
+  EXPECT_GT(pixel(out.frame.image, 62, 5, 3), 0.1f);  // smeared to the right
   EXPECT_LT(pixel(out.frame.image, 50, 5, 3), 0.9f);
 }
 
 // Depth of field: focal length 1, f-stop 1 (aperture radius 0.5), focus at 5; fov 90 on
 // 200 pixels puts 100 pixels per unit of x/z. A disk at z = 10 then blurs over a circle of
 // confusion of radius 100 * 0.5 * (1/5 - 1/10) = 5 pixels.
-const char* kDofCamera = "Format 200 200 1\nProjection \"perspective\" \"fov\" 90\nPixelSamples 8 8\n"
-                         "PixelFilter \"box\" 1 1\n";
+const char* kDofCamera =
+    "Format 200 200 1\nProjection \"perspective\" \"fov\" 90\nPixelSamples 8 8\n"
+    "PixelFilter \"box\" 1 1\n";
 
 double coverage(const FrameImage& im) {
   double c = 0;
@@ -115,9 +120,9 @@ TEST(DepthOfField, OutOfFocusDiskSpreadsOverTheCircleOfConfusionAndKeepsItsCover
     return pixel(r.frame.image, x, 100, 3);
   };
   EXPECT_GT(at(blurred, 30 + 6.5), -1e-6f);
-  EXPECT_LT(at(blurred, 30 + 6.5), 0.02f);   // beyond the circle of confusion: nothing
-  EXPECT_GT(at(blurred, 30 - 7), 0.98f);     // inside it: full
-  EXPECT_GT(at(blurred, 30 + 2), 0.05f);     // the edge is spread out...
+  EXPECT_LT(at(blurred, 30 + 6.5), 0.02f);  // beyond the circle of confusion: nothing
+  EXPECT_GT(at(blurred, 30 - 7), 0.98f);    // inside it: full
+  EXPECT_GT(at(blurred, 30 + 2), 0.05f);    // the edge is spread out...
   EXPECT_LT(at(blurred, 30 - 3), 0.97f);
   EXPECT_FLOAT_EQ(at(sharp, 30 + 2), 0.0f);  // ...where the pinhole image is sharp
 }

@@ -43,7 +43,8 @@ TEST(ParamDecl, ParsesClassTypeAndArrays) {
 
 TEST(ParamList, InlineAndStandardDeclarations) {
   Declarations decls;
-  ParamList p = ParamList::parse(make({S("Kd"), N({0.25}), S("varying color mycol"), N({1, 0, 0})}), 0, decls);
+  ParamList p = ParamList::parse(make({S("Kd"), N({0.25}), S("varying color mycol"), N({1, 0, 0})}),
+                                 0, decls);
   EXPECT_FLOAT_EQ(p.get_float("Kd", 1.0f), 0.25f);
   const Param* c = p.find("mycol");
   ASSERT_NE(c, nullptr);

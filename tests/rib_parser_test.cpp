@@ -22,9 +22,10 @@ struct Recorder : RibTarget {
 
 TEST(RibParser, RequestsWithTypedArguments) {
   Recorder rec;
-  int n = parse_rib("version 3.03\n# comment\nFormat 640 480 1\nSurface \"plastic\" \"Kd\" [0.5]\n"
-                    "Display \"a.tif\" \"file\" \"rgba\" \"string compression\" [\"lzw\"]\n",
-                    "t.rib", rec);
+  int n = parse_rib(
+      "version 3.03\n# comment\nFormat 640 480 1\nSurface \"plastic\" \"Kd\" [0.5]\n"
+      "Display \"a.tif\" \"file\" \"rgba\" \"string compression\" [\"lzw\"]\n",
+      "t.rib", rec);
   EXPECT_EQ(n, 0);
   ASSERT_EQ(rec.reqs.size(), 4u);
   EXPECT_EQ(rec.reqs[0].name, "version");
@@ -58,7 +59,8 @@ TEST(RibParser, StringEscapesAndLineCount) {
 
 TEST(RibParser, SyntaxErrorsCarryFileAndLine) {
   Recorder rec;
-  int n = parse_rib("Format 1 2 3\nSphere 1 [ 2 \"x\" ]\nColor 1 2 3\nSurface \"unterminated\n", "bad.rib", rec);
+  int n = parse_rib("Format 1 2 3\nSphere 1 [ 2 \"x\" ]\nColor 1 2 3\nSurface \"unterminated\n",
+                    "bad.rib", rec);
   EXPECT_EQ(n, 2);
   ASSERT_EQ(rec.errors.size(), 2u);
   EXPECT_NE(rec.errors[0].find("bad.rib:2"), std::string::npos) << rec.errors[0];

@@ -66,8 +66,10 @@ TEST(SceneBuilder, AttributeAndTransformStacks) {
 
 TEST(SceneBuilder, TransformInWorldIsRelativeToWorld) {
   Diagnostics diag;
-  auto r = load_text("Translate 0 0 10\nWorldBegin\nTranslate 5 0 0\nTransform [1 0 0 0 0 1 0 0 0 0 1 0 0 1 0 1]\n"
-                     "Sphere 1 -1 1 360\nWorldEnd\n", diag);
+  auto r = load_text(
+      "Translate 0 0 10\nWorldBegin\nTranslate 5 0 0\nTransform [1 0 0 0 0 1 0 0 0 0 1 0 0 1 0 1]\n"
+      "Sphere 1 -1 1 360\nWorldEnd\n",
+      diag);
   ASSERT_TRUE(r.ok());
   Box3 b = r.frames[0]->primitives[0].shape->bound({});
   EXPECT_NEAR(0.5 * (b.lo.x + b.hi.x), 0.0, 1e-6);
@@ -77,8 +79,10 @@ TEST(SceneBuilder, TransformInWorldIsRelativeToWorld) {
 
 TEST(SceneBuilder, FramesRestoreOptions) {
   Diagnostics diag;
-  auto r = load_text("Format 100 100 1\nFrameBegin 1\nFormat 50 50 1\nWorldBegin\nWorldEnd\nFrameEnd\n"
-                     "FrameBegin 2\nWorldBegin\nWorldEnd\nFrameEnd\n", diag);
+  auto r = load_text(
+      "Format 100 100 1\nFrameBegin 1\nFormat 50 50 1\nWorldBegin\nWorldEnd\nFrameEnd\n"
+      "FrameBegin 2\nWorldBegin\nWorldEnd\nFrameEnd\n",
+      diag);
   ASSERT_TRUE(r.ok());
   ASSERT_EQ(r.frames.size(), 2u);
   EXPECT_EQ(r.frames[0]->options.xres, 50);
@@ -89,9 +93,11 @@ TEST(SceneBuilder, FramesRestoreOptions) {
 
 TEST(SceneBuilder, ObjectInstancesUseTheCurrentTransform) {
   Diagnostics diag;
-  auto r = load_text("WorldBegin\nObjectBegin \"o\"\nColor 1 0 0\nSphere 1 -1 1 360\nObjectEnd\n"
-                     "Translate 0 0 3\nObjectInstance \"o\"\nTranslate 0 0 3\nObjectInstance \"o\"\n"
-                     "Sphere 1 -1 1 360\nWorldEnd\n", diag);
+  auto r = load_text(
+      "WorldBegin\nObjectBegin \"o\"\nColor 1 0 0\nSphere 1 -1 1 360\nObjectEnd\n"
+      "Translate 0 0 3\nObjectInstance \"o\"\nTranslate 0 0 3\nObjectInstance \"o\"\n"
+      "Sphere 1 -1 1 360\nWorldEnd\n",
+      diag);
   ASSERT_TRUE(r.ok());
   const auto& prims = r.frames[0]->primitives;
   ASSERT_EQ(prims.size(), 3u);
@@ -103,9 +109,11 @@ TEST(SceneBuilder, ObjectInstancesUseTheCurrentTransform) {
 
 TEST(SceneBuilder, LightsAndIlluminate) {
   Diagnostics diag;
-  auto r = load_text("WorldBegin\nTranslate 1 2 3\nLightSource \"pointlight\" 1 \"intensity\" 4\n"
-                     "LightSource \"distantlight\" \"key\"\nIlluminate 1 0\nSphere 1 -1 1 360\n"
-                     "Illuminate 1 1\nIlluminate \"key\" 0\nSphere 1 -1 1 360\nWorldEnd\n", diag);
+  auto r = load_text(
+      "WorldBegin\nTranslate 1 2 3\nLightSource \"pointlight\" 1 \"intensity\" 4\n"
+      "LightSource \"distantlight\" \"key\"\nIlluminate 1 0\nSphere 1 -1 1 360\n"
+      "Illuminate 1 1\nIlluminate \"key\" 0\nSphere 1 -1 1 360\nWorldEnd\n",
+      diag);
   ASSERT_TRUE(r.ok());
   const Scene& s = *r.frames[0];
   ASSERT_EQ(s.lights.size(), 2u);
@@ -117,7 +125,8 @@ TEST(SceneBuilder, LightsAndIlluminate) {
 
 TEST(SceneBuilder, PrimvarCountMismatchNamesFileAndLine) {
   Diagnostics diag;
-  auto r = load_text("WorldBegin\n\nPolygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 0 0 1 0]\nWorldEnd\n", diag);
+  auto r = load_text(
+      "WorldBegin\n\nPolygon \"P\" [0 0 0 1 0 0 1 1 0] \"Cs\" [1 0 0 0 1 0]\nWorldEnd\n", diag);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.errors[0].find("test.rib:3"), std::string::npos) << r.errors[0];
   EXPECT_NE(r.errors[0].find("\"Cs\" has 6 values"), std::string::npos) << r.errors[0];
@@ -130,20 +139,24 @@ TEST(SceneBuilder, SyntaxErrorFailsUnlessHandlerSaysOtherwise) {
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.errors[0].find("test.rib:2"), std::string::npos);
   Diagnostics d2;
-  auto r2 = load_text("ErrorHandler \"print\"\nWorldBegin\nSphere 1 [ -1 \"x\" ] 360\nWorldEnd\n", d2);
+  auto r2 =
+      load_text("ErrorHandler \"print\"\nWorldBegin\nSphere 1 [ -1 \"x\" ] 360\nWorldEnd\n", d2);
   EXPECT_TRUE(r2.ok());
   EXPECT_EQ(r2.frames.size(), 1u);
   EXPECT_TRUE(any_contains(d2.warnings(), "syntax error"));
   Diagnostics d3;
-  auto r3 = load_text("ErrorHandler \"ignore\"\nWorldBegin\nSphere 1 [ -1 \"x\" ] 360\nWorldEnd\n", d3);
+  auto r3 =
+      load_text("ErrorHandler \"ignore\"\nWorldBegin\nSphere 1 [ -1 \"x\" ] 360\nWorldEnd\n", d3);
   EXPECT_TRUE(r3.ok());
   EXPECT_TRUE(d3.warnings().empty());
 }
 
 TEST(SceneBuilder, UnsupportedRequestsWarnOnceAndRenderTheRest) {
   Diagnostics diag;
-  auto r = load_text("WorldBegin\nBlobby 0 [] [] []\nBlobby 0 [] [] []\nFrobnicate 3\n"
-                     "Sphere 1 -1 1 360\nWorldEnd\n", diag);
+  auto r = load_text(
+      "WorldBegin\nBlobby 0 [] [] []\nBlobby 0 [] [] []\nFrobnicate 3\n"
+      "Sphere 1 -1 1 360\nWorldEnd\n",
+      diag);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.frames[0]->primitives.size(), 1u);
   auto w = diag.warnings();
@@ -163,7 +176,9 @@ TEST(SceneBuilder, UnknownShaderFallsBackWithAWarning) {
 
 TEST(SceneBuilder, RunProgramIsRefused) {
   Diagnostics diag;
-  auto r = load_text("WorldBegin\nProcedural \"RunProgram\" [\"rm -rf /\" \"\"] [-1 1 -1 1 -1 1]\nWorldEnd\n", diag);
+  auto r = load_text(
+      "WorldBegin\nProcedural \"RunProgram\" [\"rm -rf /\" \"\"] [-1 1 -1 1 -1 1]\nWorldEnd\n",
+      diag);
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(any_contains(diag.warnings(), "refused"));
 }
@@ -171,7 +186,8 @@ TEST(SceneBuilder, RunProgramIsRefused) {
 class ArchiveTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = std::filesystem::temp_directory_path() / ("reyes_archive_test_" + std::to_string(::getpid()));
+    root_ = std::filesystem::temp_directory_path() /
+            ("reyes_archive_test_" + std::to_string(::getpid()));
     std::filesystem::create_directories(root_ / "sub");
     write("sub/part.rib", "Sphere 1 -1 1 360\nReadArchive \"leaf.rib\"\n");
     write("sub/leaf.rib", "Disk 0 1 360\n");
@@ -183,8 +199,12 @@ class ArchiveTest : public ::testing::Test {
     std::filesystem::remove_all(root_);
     std::filesystem::remove_all(root_.parent_path() / "reyes_outside_dir");
   }
-  void write(const std::string& rel, const std::string& text) { std::ofstream(root_ / rel) << text; }
-  BuildResult load(const std::string& rib, Diagnostics& d) { return load_text(rib, d, root_.string()); }
+  void write(const std::string& rel, const std::string& text) {
+    std::ofstream(root_ / rel) << text;
+  }
+  BuildResult load(const std::string& rib, Diagnostics& d) {
+    return load_text(rib, d, root_.string());
+  }
   std::filesystem::path root_;
 };
 
@@ -208,15 +228,18 @@ TEST_F(ArchiveTest, PathsOutsideTheSceneFolderAreRefused) {
 
 TEST_F(ArchiveTest, SelfInclusionHitsTheArchiveDepthLimit) {
   Diagnostics d;
-  auto r = load("Option \"limits\" \"archivedepth\" 16\nWorldBegin\nReadArchive \"self.rib\"\nWorldEnd\n", d);
+  auto r = load(
+      "Option \"limits\" \"archivedepth\" 16\nWorldBegin\nReadArchive \"self.rib\"\nWorldEnd\n", d);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.errors[0].find("archivedepth"), std::string::npos) << r.errors[0];
 }
 
 TEST_F(ArchiveTest, InlineArchivesAndMissingFiles) {
   Diagnostics d;
-  auto r = load("ArchiveBegin \"a\"\nSphere 1 -1 1 360\nArchiveEnd\nWorldBegin\nReadArchive \"a\"\n"
-                "ReadArchive \"a\"\nWorldEnd\n", d);
+  auto r = load(
+      "ArchiveBegin \"a\"\nSphere 1 -1 1 360\nArchiveEnd\nWorldBegin\nReadArchive \"a\"\n"
+      "ReadArchive \"a\"\nWorldEnd\n",
+      d);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.frames[0]->primitives.size(), 2u);
   Diagnostics d2;

@@ -23,7 +23,9 @@ Mat4 some_transform(int seed) {
 std::vector<std::shared_ptr<Shape>> all_shapes() {
   std::vector<std::shared_ptr<Shape>> out;
   int seed = 0;
-  auto q = [&](QuadricParams p) { out.push_back(std::make_shared<QuadricShape>(p, some_transform(seed++))); };
+  auto q = [&](QuadricParams p) {
+    out.push_back(std::make_shared<QuadricShape>(p, some_transform(seed++)));
+  };
   q({QuadricKind::Sphere, 1.5, -1.0, 1.2, 0, {}, {}, 300});
   q({QuadricKind::Sphere, 1.0, -1.0, 1.0, 0, {}, {}, 360});
   q({QuadricKind::Cone, 2.0, 1.0, 0, 0, {}, {}, 270});
@@ -43,7 +45,8 @@ std::vector<std::shared_ptr<Shape>> all_shapes() {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-1, 1);
   for (int j = 0; j < 4; ++j)
-    for (int i = 0; i < 4; ++i) cp[j * 4 + i] = DVec3(i + 0.3 * U(rng), j + 0.3 * U(rng), 4 + U(rng));
+    for (int i = 0; i < 4; ++i)
+      cp[j * 4 + i] = DVec3(i + 0.3 * U(rng), j + 0.3 * U(rng), 4 + U(rng));
   out.push_back(std::make_shared<BicubicPatch>(cp));
   return out;
 }
@@ -53,8 +56,8 @@ void expect_bound_holds(const Shape& s, const ParamRange& r, const char* what) {
   SurfaceSamples pts;
   s.eval(r, 40, 40, pts);
   for (const Vec3& p : pts.P)
-    ASSERT_TRUE(b.contains(DVec3(p), 1e-6)) << s.kind() << " " << what << " point " << p.x << ","
-                                            << p.y << "," << p.z;
+    ASSERT_TRUE(b.contains(DVec3(p), 1e-6))
+        << s.kind() << " " << what << " point " << p.x << "," << p.y << "," << p.z;
 }
 
 TEST(Shapes, BoundHoldsEveryDicedPoint) {
@@ -70,8 +73,10 @@ TEST(Shapes, SplitChildrenCoverTheParent) {
     ParamRange parent{0.2, 0.9, 0.1, 0.7};
     for (int dir = 0; dir < 2; ++dir) {
       ParamRange a = parent, b = parent;
-      if (dir == 0) a.u1 = b.u0 = 0.5 * (parent.u0 + parent.u1);
-      else a.v1 = b.v0 = 0.5 * (parent.v0 + parent.v1);
+      if (dir == 0)
+        a.u1 = b.u0 = 0.5 * (parent.u0 + parent.u1);
+      else
+        a.v1 = b.v0 = 0.5 * (parent.v0 + parent.v1);
       // The children's ranges tile the parent's.
       EXPECT_EQ(dir == 0 ? a.u0 : a.v0, dir == 0 ? parent.u0 : parent.v0);
       EXPECT_EQ(dir == 0 ? b.u1 : b.v1, dir == 0 ? parent.u1 : parent.v1);

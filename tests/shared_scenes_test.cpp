@@ -23,11 +23,13 @@ const std::vector<Expect> kScenes = {
     {"aqsis/mb_noise_test.rib", {}},
     {"aqsis/simpledeformation.rib", {}},
     {"aqsis/motionblur/camera.rib", {}},
-    {"aqsis/motionblur/deformation.rib", {"SubdivisionMesh is not supported yet", "Curves", "Points"}},
+    {"aqsis/motionblur/deformation.rib",
+     {"SubdivisionMesh is not supported yet", "Curves", "Points"}},
     {"aqsis/objectinstance/singlepolygon.rib", {}},
     {"aqsis/subdivision/creases.rib", {"SubdivisionMesh is not supported yet"}},
     {"aqsis/tenpatch.rib", {}},
-    {"aqsis/vase/vase.rib", {"light shader \"shadowspot\"", "displacement shader \"dented\"", "MakeShadow"}},
+    {"aqsis/vase/vase.rib",
+     {"light shader \"shadowspot\"", "displacement shader \"dented\"", "MakeShadow"}},
 };
 
 void PrintTo(const Expect& e, std::ostream* os) { *os << e.file; }

@@ -11,11 +11,9 @@ Rendered render_text(const std::string& rib, RenderSettings settings) {
   Rendered r;
   Diagnostics diag;
   r.built = load_text(rib, diag);
-  for (const auto& e : r.built.errors) ADD_FAILURE() << e;
-  if (r.built.frames.empty()) {
-    ADD_FAILURE() << "no frame";
-    return r;
-  }
+  EXPECT_TRUE(r.built.ok()) << (r.built.errors.empty() ? "" : r.built.errors[0]);
+  EXPECT_FALSE(r.built.frames.empty()) << "the scene has no frame";
+  if (r.built.frames.empty()) return r;
   r.frame = render_frame(*r.built.frames[0], settings);
   r.warnings = diag.warnings();
   return r;

@@ -7,7 +7,8 @@ namespace {
 
 using V2 = glm::dvec2;
 
-double area(const std::vector<std::vector<V2>>& loops, const std::vector<std::array<int, 3>>& tris) {
+double area(const std::vector<std::vector<V2>>& loops,
+            const std::vector<std::array<int, 3>>& tris) {
   std::vector<V2> pts;
   for (const auto& l : loops) pts.insert(pts.end(), l.begin(), l.end());
   double a = 0;

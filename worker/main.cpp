@@ -1,7 +1,7 @@
 // reyes-worker: renders buckets for a coordinator.
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <csignal>
 #include <thread>
 
@@ -19,10 +19,12 @@ int main(int argc, char** argv) {
   reyes::WorkerConfig cfg;
   std::string cache_dir;
   app.add_option("--coordinator", cfg.coordinator, "coordinator address host:port")->required();
-  app.add_option("--threads", cfg.threads, "render threads (0 = all cores)")->check(CLI::Range(0, 1024));
+  app.add_option("--threads", cfg.threads, "render threads (0 = all cores)")
+      ->check(CLI::Range(0, 1024));
   app.add_option("--name", cfg.name, "worker name shown by the coordinator");
   app.add_option("--cache-dir", cache_dir, "folder for the bundle cache");
-  app.add_option("--cache-bytes", cfg.cache_bytes, "size bound of the blob cache")->capture_default_str();
+  app.add_option("--cache-bytes", cfg.cache_bytes, "size bound of the blob cache")
+      ->capture_default_str();
   app.add_option("--version-override", cfg.version, "report this version (tests only)")->group("");
   app.set_version_flag("--version", std::string("reyes-worker ") + REYES_VERSION);
   CLI11_PARSE(app, argc, argv);

@@ -8,9 +8,9 @@ namespace reyes {
 SceneCache::SceneCache(std::filesystem::path dir, long long max_blob_bytes, size_t max_jobs)
     : dir_(std::move(dir)), blobs_(dir_ / "blobs", max_blob_bytes), max_jobs_(max_jobs) {}
 
-std::shared_ptr<const JobScenes> SceneCache::get(const std::string& job_id, const Manifest& manifest,
-                                                 const FetchBlobs& fetch, std::string* error,
-                                                 bool* scene_error) {
+std::shared_ptr<const JobScenes> SceneCache::get(const std::string& job_id,
+                                                 const Manifest& manifest, const FetchBlobs& fetch,
+                                                 std::string* error, bool* scene_error) {
   std::lock_guard lock(mu_);
   *scene_error = false;
   for (auto it = recent_.begin(); it != recent_.end(); ++it)

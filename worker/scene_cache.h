@@ -29,7 +29,8 @@ class SceneCache {
   SceneCache(std::filesystem::path dir, long long max_blob_bytes, size_t max_jobs = 4);
   // `scene_error` tells a scene error (fails the job) from a local failure (retry elsewhere).
   std::shared_ptr<const JobScenes> get(const std::string& job_id, const Manifest& manifest,
-                                       const FetchBlobs& fetch, std::string* error, bool* scene_error);
+                                       const FetchBlobs& fetch, std::string* error,
+                                       bool* scene_error);
   long long parses() const { return parses_; }
 
  private:

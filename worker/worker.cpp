@@ -106,13 +106,15 @@ Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::mo
     cfg_.name = std::string(host) + ":" + std::to_string(getpid());
   }
   if (cfg_.cache_dir.empty())
-    cfg_.cache_dir = std::filesystem::temp_directory_path() / ("reyes-worker-" + std::to_string(getpid()));
+    cfg_.cache_dir =
+        std::filesystem::temp_directory_path() / ("reyes-worker-" + std::to_string(getpid()));
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(cfg_.max_message_bytes);
   args.SetMaxSendMessageSize(cfg_.max_message_bytes);
   args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
-  impl_->channel = grpc::CreateCustomChannel(cfg_.coordinator, grpc::InsecureChannelCredentials(), args);
+  impl_->channel =
+      grpc::CreateCustomChannel(cfg_.coordinator, grpc::InsecureChannelCredentials(), args);
   impl_->stub = v1::Workers::NewStub(impl_->channel);
   impl_->scenes = std::make_unique<SceneCache>(cfg_.cache_dir, cfg_.cache_bytes);
   Impl* im = impl_.get();
@@ -123,7 +125,8 @@ Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::mo
       ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
       grpc::Status st = im->stub->CompleteBucket(&ctx, req, &resp);
       if (st.ok()) return;
-      spdlog::warn("bucket {} not delivered ({}); attempt {}", req.bucket(), st.error_message(), attempt + 1);
+      spdlog::warn("bucket {} not delivered ({}); attempt {}", req.bucket(), st.error_message(),
+                   attempt + 1);
       std::this_thread::sleep_for(std::chrono::milliseconds(200 << attempt));
     }
   });
@@ -160,7 +163,8 @@ int Worker::run() {
           if (resp.unknown_worker() && im.worker_id == wid) im.worker_id.clear();
         }
       }
-      for (int i = 0; i < im.heartbeat_ms / 50 && !hb_stop; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      for (int i = 0; i < im.heartbeat_ms / 50 && !hb_stop; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   });
   auto stop_heartbeat = [&] {
@@ -260,7 +264,8 @@ int Worker::run() {
       }
       ++stats_.leases;
       Manifest manifest = manifest_from(lease.manifest());
-      auto fetch = [&](const std::vector<std::string>& digests, BlobStore& store, std::string* err) {
+      auto fetch = [&](const std::vector<std::string>& digests, BlobStore& store,
+                       std::string* err) {
         v1::GetBlobsRequest req;
         for (const auto& d : digests) req.add_digests(d);
         grpc::ClientContext ctx;
@@ -271,7 +276,8 @@ int Worker::run() {
         while (reader->Read(&c)) {
           if (!c.digest().empty()) digest = c.digest(), data.clear();
           data += c.data();
-          if (c.last() && !store.put(digest, data, err)) return false;  // verified against its digest
+          if (c.last() && !store.put(digest, data, err))
+            return false;  // verified against its digest
         }
         grpc::Status s = reader->Finish();
         if (!s.ok()) *err = "cannot fetch blobs: " + s.error_message();

@@ -16,7 +16,8 @@ bool write_file_durably(const std::filesystem::path& path, const std::string& da
   std::error_code ec;
   std::filesystem::create_directories(path.parent_path(), ec);
   std::filesystem::path tmp = path;
-  tmp += ".tmp." + std::to_string(::getpid()) + "." + std::to_string(reinterpret_cast<uintptr_t>(&data));
+  tmp += ".tmp." + std::to_string(::getpid()) + "." +
+         std::to_string(reinterpret_cast<uintptr_t>(&data));
   int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (fd < 0) return false;
   size_t off = 0;
@@ -88,7 +89,8 @@ std::optional<std::string> BlobStore::get(const std::string& digest) const {
   auto data = read_whole_file(path_of(digest));
   if (data) {
     std::error_code ec;  // touch for LRU eviction
-    std::filesystem::last_write_time(path_of(digest), std::filesystem::file_time_type::clock::now(), ec);
+    std::filesystem::last_write_time(path_of(digest), std::filesystem::file_time_type::clock::now(),
+                                     ec);
   }
   return data;
 }

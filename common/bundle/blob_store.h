@@ -29,7 +29,8 @@ class BlobStore {
 
 // Writes `data` to `path` durably: temp file, fsync, rename, fsync of the folder.
 // sync=false skips the fsyncs (for caches and the embedded farm).
-bool write_file_durably(const std::filesystem::path& path, const std::string& data, bool sync = true);
+bool write_file_durably(const std::filesystem::path& path, const std::string& data,
+                        bool sync = true);
 std::optional<std::string> read_whole_file(const std::filesystem::path& path);
 
 }  // namespace reyes

@@ -1,10 +1,9 @@
 #pragma once
 // Vector and matrix types. Transforms are double precision (composed from many RIB
 // requests); grids are single precision (many points, computed per point).
+#include <cmath>
 #include <glm/glm.hpp>
 #include <glm/gtc/type_ptr.hpp>
-
-#include <cmath>
 
 namespace reyes {
 

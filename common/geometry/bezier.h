@@ -24,7 +24,8 @@ inline void bernstein3_deriv(double t, double w[4]) {
 template <class T>
 std::array<T, 4> cubic_subrange(const std::array<T, 4>& p, double t0, double t1) {
   auto blossom = [&](double a, double b, double c) {
-    T q0 = p[0] * (1 - a) + p[1] * a, q1 = p[1] * (1 - a) + p[2] * a, q2 = p[2] * (1 - a) + p[3] * a;
+    T q0 = p[0] * (1 - a) + p[1] * a, q1 = p[1] * (1 - a) + p[2] * a,
+      q2 = p[2] * (1 - a) + p[3] * a;
     T r0 = q0 * (1 - b) + q1 * b, r1 = q1 * (1 - b) + q2 * b;
     return r0 * (1 - c) + r1 * c;
   };

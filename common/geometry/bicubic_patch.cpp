@@ -7,7 +7,8 @@ namespace reyes {
 Box3 BicubicPatch::bound(const ParamRange& r) const {
   std::array<DVec3, 16> rows;
   for (int a = 0; a < 4; ++a) {
-    auto sub = cubic_subrange<DVec3>({cp_[a * 4], cp_[a * 4 + 1], cp_[a * 4 + 2], cp_[a * 4 + 3]}, r.u0, r.u1);
+    auto sub = cubic_subrange<DVec3>({cp_[a * 4], cp_[a * 4 + 1], cp_[a * 4 + 2], cp_[a * 4 + 3]},
+                                     r.u0, r.u1);
     for (int b = 0; b < 4; ++b) rows[a * 4 + b] = sub[b];
   }
   Box3 box;

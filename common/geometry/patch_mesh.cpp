@@ -73,7 +73,8 @@ std::optional<Basis> standard_basis(const std::string& name) {
   return b;
 }
 
-std::vector<std::shared_ptr<Shape>> build_patch_mesh(const PatchMeshSpec& s, const ParamList& params,
+std::vector<std::shared_ptr<Shape>> build_patch_mesh(const PatchMeshSpec& s,
+                                                     const ParamList& params,
                                                      const Mat4& camera_from_object,
                                                      bool flip_normal, const SourceLoc& loc,
                                                      const std::string& request) {
@@ -84,18 +85,19 @@ std::vector<std::shared_ptr<Shape>> build_patch_mesh(const PatchMeshSpec& s, con
     bool ok = periodic ? (n >= (s.bicubic ? step : 1) && n % step == 0)
                        : (n >= minimum && (n - minimum) % (s.bicubic ? step : 1) == 0);
     if (!ok)
-      throw SceneError(loc, request, std::string("n") + axis + " = " + std::to_string(n) +
-                                         " does not fit a " + (periodic ? "periodic" : "nonperiodic") +
-                                         " mesh with step " + std::to_string(step));
+      throw SceneError(loc, request,
+                       std::string("n") + axis + " = " + std::to_string(n) + " does not fit a " +
+                           (periodic ? "periodic" : "nonperiodic") + " mesh with step " +
+                           std::to_string(step));
   };
   check_dim(s.nu, s.uperiodic, ustep, "u");
   check_dim(s.nv, s.vperiodic, vstep, "v");
   std::vector<DVec3> P = collect_positions(params, camera_from_object, loc, request);
   const size_t nvert = static_cast<size_t>(s.nu) * s.nv;
   if (P.size() != nvert)
-    throw SceneError(loc, request, "has " + std::to_string(P.size()) + " points; " +
-                                       std::to_string(s.nu) + " x " + std::to_string(s.nv) +
-                                       " = " + std::to_string(nvert) + " needed");
+    throw SceneError(loc, request,
+                     "has " + std::to_string(P.size()) + " points; " + std::to_string(s.nu) +
+                         " x " + std::to_string(s.nv) + " = " + std::to_string(nvert) + " needed");
   const int nup = patches_along(s.bicubic, s.nu, s.uperiodic, ustep);
   const int nvp = patches_along(s.bicubic, s.nv, s.vperiodic, vstep);
   const int nuv = s.uperiodic ? nup : nup + 1, nvv = s.vperiodic ? nvp : nvp + 1;
@@ -104,7 +106,8 @@ std::vector<std::shared_ptr<Shape>> build_patch_mesh(const PatchMeshSpec& s, con
   counts.varying = counts.facevarying = static_cast<size_t>(nuv) * nvv;
   counts.vertex = nvert;
   if (!s.bicubic) counts.varying = counts.facevarying = nvert;
-  std::vector<PrimVarInput> inputs = collect_primvars(params, counts, camera_from_object, loc, request);
+  std::vector<PrimVarInput> inputs =
+      collect_primvars(params, counts, camera_from_object, loc, request);
 
   const M4 mu = mul(kBezierInverse, s.ubasis.m), mv = mul(kBezierInverse, s.vbasis.m);
   std::vector<std::shared_ptr<Shape>> shapes;
@@ -129,7 +132,8 @@ std::vector<std::shared_ptr<Shape>> build_patch_mesh(const PatchMeshSpec& s, con
         }
       } else {
         std::array<size_t, 4> c = {cp_index(0, 0), cp_index(0, 1), cp_index(1, 0), cp_index(1, 1)};
-        shape = std::make_shared<BilinearPatch>(std::array<DVec3, 4>{P[c[0]], P[c[1]], P[c[2]], P[c[3]]});
+        shape = std::make_shared<BilinearPatch>(
+            std::array<DVec3, 4>{P[c[0]], P[c[1]], P[c[2]], P[c[3]]});
         idx.varying = idx.facevarying = idx.vertex = c;
       }
       for (const PrimVarInput& in : inputs) {
@@ -143,7 +147,8 @@ std::vector<std::shared_ptr<Shape>> build_patch_mesh(const PatchMeshSpec& s, con
           for (int m = 0; m < in.components; ++m) {
             std::array<double, 16> g;
             for (int a = 0; a < 4; ++a)
-              for (int b = 0; b < 4; ++b) g[a * 4 + b] = in.data[cp_index(a, b) * in.components + m];
+              for (int b = 0; b < 4; ++b)
+                g[a * 4 + b] = in.data[cp_index(a, b) * in.components + m];
             auto bz = to_bezier(g, mu, mv);
             for (int q = 0; q < 16; ++q) v.data[q * in.components + m] = static_cast<float>(bz[q]);
           }
@@ -153,7 +158,8 @@ std::vector<std::shared_ptr<Shape>> build_patch_mesh(const PatchMeshSpec& s, con
         }
       }
       shape->flip_normal = flip_normal;
-      shape->uv_window = {double(pu) / nup, double(pu + 1) / nup, double(pv) / nvp, double(pv + 1) / nvp};
+      shape->uv_window = {double(pu) / nup, double(pu + 1) / nup, double(pv) / nvp,
+                          double(pv + 1) / nvp};
       shapes.push_back(std::move(shape));
     }
   return shapes;

@@ -4,22 +4,32 @@ namespace reyes {
 
 size_t ClassCounts::of(StorageClass c) const {
   switch (c) {
-    case StorageClass::Constant: return 1;
-    case StorageClass::Uniform: return uniform;
-    case StorageClass::Varying: return varying;
-    case StorageClass::Vertex: return vertex;
-    case StorageClass::FaceVarying: return facevarying;
+    case StorageClass::Constant:
+      return 1;
+    case StorageClass::Uniform:
+      return uniform;
+    case StorageClass::Varying:
+      return varying;
+    case StorageClass::Vertex:
+      return vertex;
+    case StorageClass::FaceVarying:
+      return facevarying;
   }
   return 1;
 }
 
 static const char* class_name(StorageClass c) {
   switch (c) {
-    case StorageClass::Constant: return "constant";
-    case StorageClass::Uniform: return "uniform";
-    case StorageClass::Varying: return "varying";
-    case StorageClass::Vertex: return "vertex";
-    case StorageClass::FaceVarying: return "facevarying";
+    case StorageClass::Constant:
+      return "constant";
+    case StorageClass::Uniform:
+      return "uniform";
+    case StorageClass::Varying:
+      return "varying";
+    case StorageClass::Vertex:
+      return "vertex";
+    case StorageClass::FaceVarying:
+      return "facevarying";
   }
   return "?";
 }
@@ -50,9 +60,12 @@ std::vector<PrimVarInput> collect_primvars(const ParamList& params, const ClassC
          p.decl.type == ParamType::Normal)) {
       for (size_t i = 0; i + 2 < in.data.size(); i += 3) {
         DVec3 v(in.data[i], in.data[i + 1], in.data[i + 2]);
-        if (p.decl.type == ParamType::Point) v = transform_point(camera_from_object, v);
-        else if (p.decl.type == ParamType::Vector) v = transform_vector(camera_from_object, v);
-        else v = transform_normal(object_from_camera, v);
+        if (p.decl.type == ParamType::Point)
+          v = transform_point(camera_from_object, v);
+        else if (p.decl.type == ParamType::Vector)
+          v = transform_vector(camera_from_object, v);
+        else
+          v = transform_normal(object_from_camera, v);
         in.data[i] = v.x, in.data[i + 1] = v.y, in.data[i + 2] = v.z;
       }
     }
@@ -66,16 +79,19 @@ std::vector<DVec3> collect_positions(const ParamList& params, const Mat4& camera
   std::vector<DVec3> pts;
   if (const Param* p = params.find("P")) {
     if (p->nums.size() % 3 != 0)
-      throw SceneError(loc, request, "\"P\" has " + std::to_string(p->nums.size()) +
-                                         " values, not a multiple of 3");
+      throw SceneError(
+          loc, request,
+          "\"P\" has " + std::to_string(p->nums.size()) + " values, not a multiple of 3");
     for (size_t i = 0; i < p->nums.size(); i += 3)
-      pts.push_back(transform_point(camera_from_object, DVec3(p->nums[i], p->nums[i + 1], p->nums[i + 2])));
+      pts.push_back(
+          transform_point(camera_from_object, DVec3(p->nums[i], p->nums[i + 1], p->nums[i + 2])));
     return pts;
   }
   if (const Param* p = params.find("Pw")) {
     if (p->nums.size() % 4 != 0)
-      throw SceneError(loc, request, "\"Pw\" has " + std::to_string(p->nums.size()) +
-                                         " values, not a multiple of 4");
+      throw SceneError(
+          loc, request,
+          "\"Pw\" has " + std::to_string(p->nums.size()) + " values, not a multiple of 4");
     for (size_t i = 0; i < p->nums.size(); i += 4) {
       double w = p->nums[i + 3];
       if (w == 0.0) w = 1.0;

@@ -19,8 +19,8 @@ struct ClassCounts {
 struct PrimVarInput {
   std::string name;
   ParamDecl decl;
-  int components = 1;         // floats per item
-  std::vector<double> data;   // camera space for point, vector and normal types
+  int components = 1;        // floats per item
+  std::vector<double> data;  // camera space for point, vector and normal types
 };
 
 // Every parameter but the positions, checked and transformed. Throws SceneError naming the

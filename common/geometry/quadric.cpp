@@ -9,7 +9,8 @@ QuadricShape::QuadricShape(const QuadricParams& q, const Mat4& camera_from_objec
     : q_(q), camera_from_object_(camera_from_object), theta_max_rad_(radians(q.thetamax)) {
   if (q.kind == QuadricKind::Sphere) {
     double r = std::abs(q.a);
-    double zmin = std::clamp(std::min(q.b, q.c), -r, r), zmax = std::clamp(std::max(q.b, q.c), -r, r);
+    double zmin = std::clamp(std::min(q.b, q.c), -r, r),
+           zmax = std::clamp(std::max(q.b, q.c), -r, r);
     phi_min_ = r > 0 ? std::asin(zmin / r) : 0.0;
     phi_max_ = r > 0 ? std::asin(zmax / r) : 0.0;
   } else if (q.kind == QuadricKind::Torus) {
@@ -20,13 +21,20 @@ QuadricShape::QuadricShape(const QuadricParams& q, const Mat4& camera_from_objec
 
 const char* QuadricShape::kind() const {
   switch (q_.kind) {
-    case QuadricKind::Sphere: return "Sphere";
-    case QuadricKind::Cone: return "Cone";
-    case QuadricKind::Cylinder: return "Cylinder";
-    case QuadricKind::Hyperboloid: return "Hyperboloid";
-    case QuadricKind::Paraboloid: return "Paraboloid";
-    case QuadricKind::Disk: return "Disk";
-    case QuadricKind::Torus: return "Torus";
+    case QuadricKind::Sphere:
+      return "Sphere";
+    case QuadricKind::Cone:
+      return "Cone";
+    case QuadricKind::Cylinder:
+      return "Cylinder";
+    case QuadricKind::Hyperboloid:
+      return "Hyperboloid";
+    case QuadricKind::Paraboloid:
+      return "Paraboloid";
+    case QuadricKind::Disk:
+      return "Disk";
+    case QuadricKind::Torus:
+      return "Torus";
   }
   return "Quadric";
 }
@@ -69,7 +77,8 @@ void QuadricShape::eval_object(double u, double v, DVec3& P, DVec3& dPdu, DVec3&
       double ratio = zmax != 0.0 ? std::max(z / zmax, 0.0) : 0.0;
       double r = rmax * std::sqrt(ratio);
       // dr/dv = rmax / (2 sqrt(z zmax)) * (zmax - zmin); infinite at the apex, clamp.
-      double drdv = (r > 1e-12 && zmax != 0.0) ? rmax * rmax * (zmax - zmin) / (2.0 * zmax * r) : 0.0;
+      double drdv =
+          (r > 1e-12 && zmax != 0.0) ? rmax * rmax * (zmax - zmin) / (2.0 * zmax * r) : 0.0;
       P = DVec3(r * ct, r * st, z);
       dPdu = DVec3(-r * st * tm, r * ct * tm, 0.0);
       dPdv = DVec3(drdv * ct, drdv * st, zmax - zmin);

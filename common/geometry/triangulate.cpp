@@ -127,7 +127,8 @@ std::vector<std::array<int, 3>> triangulate(const std::vector<std::vector<V2>>& 
     if (cross2(pts[a], pts[b], pts[c]) > 0) tris.push_back({a, b, c});
     poly.erase(poly.begin() + static_cast<long>(ear));
   }
-  if (cross2(pts[poly[0]], pts[poly[1]], pts[poly[2]]) > 0) tris.push_back({poly[0], poly[1], poly[2]});
+  if (cross2(pts[poly[0]], pts[poly[1]], pts[poly[2]]) > 0)
+    tris.push_back({poly[0], poly[1], poly[2]});
   return tris;
 }
 
@@ -145,8 +146,10 @@ std::vector<std::vector<V2>> project_loops(const std::vector<std::vector<DVec3>>
   }
   int axis = 2;
   DVec3 an = glm::abs(n);
-  if (an.x >= an.y && an.x >= an.z) axis = 0;
-  else if (an.y >= an.z) axis = 1;
+  if (an.x >= an.y && an.x >= an.z)
+    axis = 0;
+  else if (an.y >= an.z)
+    axis = 1;
   // Keep the outer loop's winding: flip one coordinate when the normal points down the axis.
   bool flip = n[axis] < 0;
   std::vector<std::vector<V2>> out;

@@ -12,7 +12,6 @@
 
 namespace reyes {
 
-
 std::string display_format(const DisplaySpec& d, const std::string& path) {
   if (d.type == "tiff" || d.type == "zfile") return "tiff";
   if (d.type == "openexr" || d.type == "exr") return "openexr";
@@ -54,12 +53,15 @@ void write_display(const FrameImage& image, const DisplaySpec& d, const Options&
   if (!as_float && q.is_float()) q = QuantizeSpec{};
   const PixelRect& R = image.rect();
   const int W = R.width(), H = R.height(), C = static_cast<int>(chans.size());
-  OIIO::TypeDesc type = as_float ? OIIO::TypeDesc::FLOAT
-                                 : (q.one > 255.0f ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
+  OIIO::TypeDesc type = as_float
+                            ? OIIO::TypeDesc::FLOAT
+                            : (q.one > 255.0f ? OIIO::TypeDesc::UINT16 : OIIO::TypeDesc::UINT8);
   OIIO::ImageSpec spec(W, H, C, type);
   spec.channelnames = names;
-  if (mode.find('a') != std::string::npos) spec.alpha_channel = static_cast<int>(std::find(chans.begin(), chans.end(), 3) - chans.begin());
-  if (mode.find('z') != std::string::npos) spec.z_channel = static_cast<int>(std::find(chans.begin(), chans.end(), 4) - chans.begin());
+  if (mode.find('a') != std::string::npos)
+    spec.alpha_channel = static_cast<int>(std::find(chans.begin(), chans.end(), 3) - chans.begin());
+  if (mode.find('z') != std::string::npos)
+    spec.z_channel = static_cast<int>(std::find(chans.begin(), chans.end(), 4) - chans.begin());
   spec.full_x = 0;
   spec.full_y = 0;
   spec.x = 0;
@@ -81,8 +83,10 @@ void write_display(const FrameImage& image, const DisplaySpec& d, const Options&
   const uint32_t seed = mix32(0xd17u + static_cast<uint32_t>(opt.frame_number));
   std::vector<float> fdata;
   std::vector<uint16_t> idata;
-  if (as_float) fdata.resize(size_t(W) * H * C);
-  else idata.resize(size_t(W) * H * C);
+  if (as_float)
+    fdata.resize(size_t(W) * H * C);
+  else
+    idata.resize(size_t(W) * H * C);
   const float inv_gamma = 1.0f / opt.gamma;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
@@ -101,13 +105,16 @@ void write_display(const FrameImage& image, const DisplaySpec& d, const Options&
         }
         size_t o = p * C + c;
         if (as_float || chans[c] == 4) {
-          if (as_float) fdata[o] = v;
-          else idata[o] = static_cast<uint16_t>(std::clamp(v, q.min, q.max));
+          if (as_float)
+            fdata[o] = v;
+          else
+            idata[o] = static_cast<uint16_t>(std::clamp(v, q.min, q.max));
           continue;
         }
         float dither = 0.0f;
         if (q.dither != 0.0f) {
-          float u = to_unit_float(sample_hash(seed, R.x0 + x, R.y0 + y, static_cast<uint32_t>(c), 7));
+          float u =
+              to_unit_float(sample_hash(seed, R.x0 + x, R.y0 + y, static_cast<uint32_t>(c), 7));
           dither = q.dither * (2.0f * u - 1.0f);
         }
         float qv = std::round(q.one * v + dither);
@@ -115,7 +122,8 @@ void write_display(const FrameImage& image, const DisplaySpec& d, const Options&
       }
     }
   std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(format);
-  if (!out) throw std::runtime_error(path + ": no OpenImageIO writer for format \"" + format + "\"");
+  if (!out)
+    throw std::runtime_error(path + ": no OpenImageIO writer for format \"" + format + "\"");
   if (!out->open(path, spec)) throw std::runtime_error(path + ": " + out->geterror());
   bool ok;
   if (as_float) {

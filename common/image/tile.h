@@ -8,9 +8,9 @@
 namespace reyes {
 
 struct Tile {
-  PixelRect rect;               // full-frame raster coordinates
-  std::vector<float> rgba;      // 4 floats per pixel, row-major
-  std::vector<float> z;         // 1 float per pixel
+  PixelRect rect;           // full-frame raster coordinates
+  std::vector<float> rgba;  // 4 floats per pixel, row-major
+  std::vector<float> z;     // 1 float per pixel
   size_t pixels() const { return size_t(rect.width()) * rect.height(); }
 };
 

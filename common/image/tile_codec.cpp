@@ -49,7 +49,8 @@ std::optional<Tile> decode_tile(const std::string& s, size_t max_pixels, std::st
   if (get32(s, 0) != kMagic) return fail("not a tile");
   if (get32(s, 4) != kVersion) return fail("unknown tile version");
   Tile t;
-  t.rect = {int32_t(get32(s, 8)), int32_t(get32(s, 12)), int32_t(get32(s, 16)), int32_t(get32(s, 20))};
+  t.rect = {int32_t(get32(s, 8)), int32_t(get32(s, 12)), int32_t(get32(s, 16)),
+            int32_t(get32(s, 20))};
   if (t.rect.empty()) return fail("empty tile rectangle");
   size_t n = t.pixels();
   if (n > max_pixels) return fail("tile larger than the limit");

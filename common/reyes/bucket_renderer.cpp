@@ -120,8 +120,10 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         io.coc_y = cam.coc_y();
         io.inv_focal_distance = cam.inv_focal_distance();
       }
-      if (dims.lens || shaded->raster_keys.size() > 1) samples.insert_blurred(*shaded, io);
-      else samples.insert(*shaded, io);
+      if (dims.lens || shaded->raster_keys.size() > 1)
+        samples.insert_blurred(*shaded, io);
+      else
+        samples.insert(*shaded, io);
     }
   }
   samples.resolve();

@@ -38,8 +38,9 @@ void dice_motion_keys(const Piece& piece, int nu, int nv, const Camera& camera, 
     auto& out = g.raster_keys[k];
     out.resize(s.P.size());
     for (size_t i = 0; i < s.P.size(); ++i)
-      out[i] = (camera.perspective() && !(s.P[i].z > 0.0f)) ? Vec3(NAN)
-                                                             : Vec3(camera.raster_from_camera(DVec3(s.P[i])));
+      out[i] = (camera.perspective() && !(s.P[i].z > 0.0f))
+                   ? Vec3(NAN)
+                   : Vec3(camera.raster_from_camera(DVec3(s.P[i])));
   }
 }
 

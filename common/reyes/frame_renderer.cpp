@@ -23,7 +23,8 @@ std::vector<PixelRect> make_buckets(const PixelRect& image, int bw, int bh) {
 FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
   auto t0 = std::chrono::steady_clock::now();
   const Limits& L = scene.options.limits;
-  int bw = settings.bucket_size.value_or(L.bucket_w), bh = settings.bucket_size.value_or(L.bucket_h);
+  int bw = settings.bucket_size.value_or(L.bucket_w),
+      bh = settings.bucket_size.value_or(L.bucket_h);
   FrameResult result{FrameImage(scene.camera.image_rect()), {}, 0, 0};
   std::vector<PixelRect> buckets = make_buckets(scene.camera.image_rect(), bw, bh);
   result.buckets = static_cast<int>(buckets.size());

@@ -12,8 +12,8 @@
 namespace reyes {
 
 struct RenderSettings {
-  int threads = 0;                  // 0: all cores
-  std::optional<int> bucket_size;   // overrides Option "limits" "bucketsize"
+  int threads = 0;                 // 0: all cores
+  std::optional<int> bucket_size;  // overrides Option "limits" "bucketsize"
   // Called after each bucket with (done, total), from worker threads, serialized.
   std::function<void(int, int)> progress;
   // Bytes of shaded grids kept for neighbouring buckets (0: no sharing).

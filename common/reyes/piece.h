@@ -17,7 +17,8 @@ struct Piece {
 // the primitive really displaces.
 inline Box3 piece_bound(const Piece& p) {
   Box3 b = p.prim->shape->bound(p.range);
-  for (size_t k = 1; k < p.prim->keys.size(); ++k) b.extend(p.prim->keys[k]->bound(p.range));  // the whole motion
+  for (size_t k = 1; k < p.prim->keys.size(); ++k)
+    b.extend(p.prim->keys[k]->bound(p.range));  // the whole motion
   const Attributes& a = *p.prim->attrs;
   if (a.displaces && a.displacement_bound > 0) b.pad(a.displacement_bound);
   return b;

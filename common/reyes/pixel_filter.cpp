@@ -20,7 +20,8 @@ float mitchell_1d(float x) {  // B = C = 1/3, support [-2, 2]
     return ((12 - 9 * B - 6 * C) * x * x * x + (-18 + 12 * B + 6 * C) * x * x + (6 - 2 * B)) / 6.0f;
   if (x < 2)
     return ((-B - 6 * C) * x * x * x + (6 * B + 30 * C) * x * x + (-12 * B - 48 * C) * x +
-            (8 * B + 24 * C)) / 6.0f;
+            (8 * B + 24 * C)) /
+           6.0f;
   return 0.0f;
 }
 

@@ -61,8 +61,8 @@ void concentric_disk(float a, float b, float& x, float& y) {
 
 }  // namespace
 
-void sample_times(const SampleLayout& L, uint32_t seed, double open, double close, std::vector<float>& t,
-                  std::vector<uint16_t>& by_stratum) {
+void sample_times(const SampleLayout& L, uint32_t seed, double open, double close,
+                  std::vector<float>& t, std::vector<uint16_t>& by_stratum) {
   t.resize(L.count());
   by_stratum.resize(L.count());
   const int S = L.per_pixel();
@@ -79,7 +79,8 @@ void sample_times(const SampleLayout& L, uint32_t seed, double open, double clos
     }
 }
 
-void sample_lens(const SampleLayout& L, uint32_t seed, std::vector<float>& lu, std::vector<float>& lv) {
+void sample_lens(const SampleLayout& L, uint32_t seed, std::vector<float>& lu,
+                 std::vector<float>& lv) {
   lu.resize(L.count());
   lv.resize(L.count());
   const int S = L.per_pixel();
@@ -184,9 +185,11 @@ inline bool claims(double e, double ref) { return e * ref > 0.0 || (e == 0.0 && 
 inline bool covers(const Vec3& v0, const Vec3& v1, const Vec3& v2, float sx, float sy, float& l0,
                    float& l1, float& l2) {
   const Edge E01(v0.x, v0.y, v1.x, v1.y), E12(v1.x, v1.y, v2.x, v2.y), E20(v2.x, v2.y, v0.x, v0.y);
-  const double r01 = E01.canonical(v2.x, v2.y), r12 = E12.canonical(v0.x, v0.y), r20 = E20.canonical(v1.x, v1.y);
+  const double r01 = E01.canonical(v2.x, v2.y), r12 = E12.canonical(v0.x, v0.y),
+               r20 = E20.canonical(v1.x, v1.y);
   if (r01 == 0.0 || r12 == 0.0 || r20 == 0.0) return false;
-  const double e01 = E01.canonical(sx, sy), e12 = E12.canonical(sx, sy), e20 = E20.canonical(sx, sy);
+  const double e01 = E01.canonical(sx, sy), e12 = E12.canonical(sx, sy),
+               e20 = E20.canonical(sx, sy);
   if (!claims(e01, r01) || !claims(e12, r12) || !claims(e20, r20)) return false;
   l2 = static_cast<float>(e01 / r01);
   l0 = static_cast<float>(e12 / r12);
@@ -227,7 +230,8 @@ void SampleBuffer::insert(const Grid& g, const InsertOptions& opt) {
       const int tris[2][3] = {{ia, ib, id}, {ia, id, ic}};
       for (const auto& t : tris) {
         const Vec3 &v0 = g.raster[t[0]], &v1 = g.raster[t[1]], &v2 = g.raster[t[2]];
-        const Edge E01(v0.x, v0.y, v1.x, v1.y), E12(v1.x, v1.y, v2.x, v2.y), E20(v2.x, v2.y, v0.x, v0.y);
+        const Edge E01(v0.x, v0.y, v1.x, v1.y), E12(v1.x, v1.y, v2.x, v2.y),
+            E20(v2.x, v2.y, v0.x, v0.y);
         // Each edge's value at the opposite vertex: its sign says which side is inside.
         const double e01_2 = E01.canonical(v2.x, v2.y), e12_0 = E12.canonical(v0.x, v0.y),
                      e20_1 = E20.canonical(v1.x, v1.y);
@@ -250,7 +254,8 @@ void SampleBuffer::insert(const Grid& g, const InsertOptions& opt) {
               const double e12 = E12.canonical(sx, sy);
               const double e20 = E20.canonical(sx, sy);
               if (!claims(e01, e01_2) || !claims(e12, e12_0) || !claims(e20, e20_1)) continue;
-              const float l2 = static_cast<float>(e01 * inv01), l0 = static_cast<float>(e12 * inv12);
+              const float l2 = static_cast<float>(e01 * inv01),
+                          l0 = static_cast<float>(e12 * inv12);
               const float l1 = 1.0f - l0 - l2;
               const float z = l0 * v0.z + l1 * v1.z + l2 * v2.z;
               if (z < near_clip || z > far_clip) continue;
@@ -274,7 +279,9 @@ void SampleBuffer::insert_blurred(const Grid& g, const InsertOptions& opt) {
   const size_t K = std::max<size_t>(1, g.raster_keys.size());
   const bool moving = K > 1 && !t_.empty();
   const bool lens = opt.coc_x != 0.0f && !lu_.empty();
-  auto key = [&](size_t k) -> const std::vector<Vec3>& { return K > 1 ? g.raster_keys[k] : g.raster; };
+  auto key = [&](size_t k) -> const std::vector<Vec3>& {
+    return K > 1 ? g.raster_keys[k] : g.raster;
+  };
   // Where a vertex is at time t (linear between time keys) and through lens point (lu, lv).
   auto vertex_at = [&](int v, size_t seg, float f, float lu, float lv) {
     Vec3 p = moving ? key(seg)[v] + f * (key(seg + 1)[v] - key(seg)[v]) : g.raster[v];
@@ -348,51 +355,53 @@ void SampleBuffer::insert_blurred(const Grid& g, const InsertOptions& opt) {
           // Float rounding of the time interpolation: keep a hair of margin.
           sx0 -= 1e-3f, sy0 -= 1e-3f, sx1 += 1e-3f, sy1 += 1e-3f;
         }
-      const int px0 = std::max(R.x0, static_cast<int>(std::floor(sx0 - pad_x)));
-      const int px1 = std::min(R.x1 - 1, static_cast<int>(std::floor(sx1 + pad_x)));
-      const int py0 = std::max(R.y0, static_cast<int>(std::floor(sy0 - pad_y)));
-      const int py1 = std::min(R.y1 - 1, static_cast<int>(std::floor(sy1 + pad_y)));
-      for (int py = py0; py <= py1; ++py)
-        for (int px = px0; px <= px1; ++px) {
-          const size_t base = layout_.pixel_base(px, py);
-          for (int m = (moving ? m0 : 0); m < (moving ? m1 : S); ++m) {
-            const size_t si = base + (moving ? by_stratum_[base + m] : m);
-            size_t seg = 0;
-            float f = 0.0f;
-            if (moving) {
-              const float t = t_[si];
-              while (seg + 2 < K && t > g.key_times[seg + 1]) ++seg;
-              const float t0 = g.key_times[seg], t1 = g.key_times[seg + 1];
-              f = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0f, 1.0f) : 0.0f;
-            }
-            const float lu = lens ? lu_[si] : 0.0f, lv = lens ? lv_[si] : 0.0f;
-            if (lens) {
-              // Quick reject: where this lens position can move the slice's box.
-              const float ax = opt.coc_x * lu, ay = opt.coc_y * lv;
-              const float dx0 = std::min(ax * kmin, ax * kmax), dx1 = std::max(ax * kmin, ax * kmax);
-              const float dy0 = std::min(ay * kmin, ay * kmax), dy1 = std::max(ay * kmin, ay * kmax);
-              if (x_[si] < sx0 + dx0 - 1e-3f || x_[si] > sx1 + dx1 + 1e-3f || y_[si] < sy0 + dy0 - 1e-3f ||
-                  y_[si] > sy1 + dy1 + 1e-3f)
-                continue;
-            }
-            Vec3 q[4];
-            for (int c = 0; c < 4; ++c) q[c] = vertex_at(idx[c], seg, f, lu, lv);
-            const int tris[2][3] = {{0, 1, 3}, {0, 3, 2}};
-            for (const auto& t : tris) {
-              float l0, l1, l2;
-              if (!covers(q[t[0]], q[t[1]], q[t[2]], x_[si], y_[si], l0, l1, l2)) continue;
-              const float z = l0 * q[t[0]].z + l1 * q[t[1]].z + l2 * q[t[2]].z;
-              if (z < opt.near_clip || z > opt.far_clip) break;
-              const int a = idx[t[0]], b = idx[t[1]], c = idx[t[2]];
-              if (opt.smooth)
-                write(si, z, blend(g.Ci[a], g.Ci[b], g.Ci[c], l0, l1, l2), blend(g.Oi[a], g.Oi[b], g.Oi[c], l0, l1, l2),
-                      opt.matte);
-              else
-                write(si, z, g.Ci[idx[0]], g.Oi[idx[0]], opt.matte);
-              break;  // the two triangles of a micropolygon do not overlap
+        const int px0 = std::max(R.x0, static_cast<int>(std::floor(sx0 - pad_x)));
+        const int px1 = std::min(R.x1 - 1, static_cast<int>(std::floor(sx1 + pad_x)));
+        const int py0 = std::max(R.y0, static_cast<int>(std::floor(sy0 - pad_y)));
+        const int py1 = std::min(R.y1 - 1, static_cast<int>(std::floor(sy1 + pad_y)));
+        for (int py = py0; py <= py1; ++py)
+          for (int px = px0; px <= px1; ++px) {
+            const size_t base = layout_.pixel_base(px, py);
+            for (int m = (moving ? m0 : 0); m < (moving ? m1 : S); ++m) {
+              const size_t si = base + (moving ? by_stratum_[base + m] : m);
+              size_t seg = 0;
+              float f = 0.0f;
+              if (moving) {
+                const float t = t_[si];
+                while (seg + 2 < K && t > g.key_times[seg + 1]) ++seg;
+                const float t0 = g.key_times[seg], t1 = g.key_times[seg + 1];
+                f = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0f, 1.0f) : 0.0f;
+              }
+              const float lu = lens ? lu_[si] : 0.0f, lv = lens ? lv_[si] : 0.0f;
+              if (lens) {
+                // Quick reject: where this lens position can move the slice's box.
+                const float ax = opt.coc_x * lu, ay = opt.coc_y * lv;
+                const float dx0 = std::min(ax * kmin, ax * kmax),
+                            dx1 = std::max(ax * kmin, ax * kmax);
+                const float dy0 = std::min(ay * kmin, ay * kmax),
+                            dy1 = std::max(ay * kmin, ay * kmax);
+                if (x_[si] < sx0 + dx0 - 1e-3f || x_[si] > sx1 + dx1 + 1e-3f ||
+                    y_[si] < sy0 + dy0 - 1e-3f || y_[si] > sy1 + dy1 + 1e-3f)
+                  continue;
+              }
+              Vec3 q[4];
+              for (int c = 0; c < 4; ++c) q[c] = vertex_at(idx[c], seg, f, lu, lv);
+              const int tris[2][3] = {{0, 1, 3}, {0, 3, 2}};
+              for (const auto& t : tris) {
+                float l0, l1, l2;
+                if (!covers(q[t[0]], q[t[1]], q[t[2]], x_[si], y_[si], l0, l1, l2)) continue;
+                const float z = l0 * q[t[0]].z + l1 * q[t[1]].z + l2 * q[t[2]].z;
+                if (z < opt.near_clip || z > opt.far_clip) break;
+                const int a = idx[t[0]], b = idx[t[1]], c = idx[t[2]];
+                if (opt.smooth)
+                  write(si, z, blend(g.Ci[a], g.Ci[b], g.Ci[c], l0, l1, l2),
+                        blend(g.Oi[a], g.Oi[b], g.Oi[c], l0, l1, l2), opt.matte);
+                else
+                  write(si, z, g.Ci[idx[0]], g.Oi[idx[0]], opt.matte);
+                break;  // the two triangles of a micropolygon do not overlap
+              }
             }
           }
-        }
       }
     }
 }

@@ -30,8 +30,8 @@ struct SampleDims {
 };
 
 // Sample positions in raster space: stratified, jittered per (seed, pixel, sample index).
-void sample_positions(const SampleLayout& layout, bool jitter, uint32_t seed,
-                      std::vector<float>& x, std::vector<float>& y);
+void sample_positions(const SampleLayout& layout, bool jitter, uint32_t seed, std::vector<float>& x,
+                      std::vector<float>& y);
 // Times and lens positions, each stratified over the pixel's samples and decorrelated from
 // (x, y) and from each other by hashed permutations of the strata (per pixel).
 // by_stratum[pixel base + m] is the index of the pixel's sample in time stratum m.
@@ -89,7 +89,7 @@ class SampleBuffer {
   bool use_fragments_;
   Limits limits_;
   std::vector<float> x_, y_;
-  std::vector<float> t_, lu_, lv_;  // only where the bucket needs them
+  std::vector<float> t_, lu_, lv_;    // only where the bucket needs them
   std::vector<uint16_t> by_stratum_;  // samples of a pixel in time order
   double shutter_open_ = 0, shutter_close_ = 0;
   std::vector<float> depth_;

@@ -52,7 +52,9 @@ double blur_rate_scale(const Piece& piece, const Box3& b, const Camera& camera) 
 }
 
 TessAction split_longer(const Piece& p, double lu, double lv) {
-  if (lu == lv) return (p.range.u1 - p.range.u0) >= (p.range.v1 - p.range.v0) ? TessAction::SplitU : TessAction::SplitV;
+  if (lu == lv)
+    return (p.range.u1 - p.range.u0) >= (p.range.v1 - p.range.v0) ? TessAction::SplitU
+                                                                  : TessAction::SplitV;
   return lu > lv ? TessAction::SplitU : TessAction::SplitV;
 }
 
@@ -79,7 +81,8 @@ TessDecision decide(const Piece& piece, const Box3& b, const Camera& camera, con
   }
   double lu, lv;
   raster_lengths(piece, camera, lu, lv);
-  const double rate = std::max(1e-6, double(piece.prim->attrs->shading_rate) * blur_rate_scale(piece, b, camera));
+  const double rate =
+      std::max(1e-6, double(piece.prim->attrs->shading_rate) * blur_rate_scale(piece, b, camera));
   const double side = std::sqrt(rate);
   double nu = std::max(1.0, std::ceil(lu / side)), nv = std::max(1.0, std::ceil(lv / side));
   const double cap = limits.gridsize;

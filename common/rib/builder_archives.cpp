@@ -35,8 +35,9 @@ void SceneBuilder::ObjectInstance(const RibRequest& req) {
   if (it == st_->objects.end())
     throw SceneError(req.loc, req.name, "unknown object handle " + handle);
   if (st_->replay_depth >= st_->options.limits.max_archive_depth)
-    throw SceneError(req.loc, req.name, "instances nest deeper than limit \"archivedepth\" (" +
-                                            std::to_string(st_->options.limits.max_archive_depth) + ")");
+    throw SceneError(req.loc, req.name,
+                     "instances nest deeper than limit \"archivedepth\" (" +
+                         std::to_string(st_->options.limits.max_archive_depth) + ")");
   // The object sees the current attributes and transform; its own changes stay inside.
   const std::vector<RibRequest> body = it->second;  // copy: the body may redefine objects
   ++st_->replay_depth;
@@ -52,9 +53,9 @@ void SceneBuilder::ReadArchive(const RibRequest& req) {
   std::string name = take_string(req, 0, "archive name");
   int limit = st_->options.limits.max_archive_depth;
   if (st_->archive_depth >= limit)
-    throw SceneError(req.loc, req.name, "archives nest deeper than limit \"archivedepth\" (" +
-                                            std::to_string(limit) + "); does \"" + name +
-                                            "\" include itself?");
+    throw SceneError(req.loc, req.name,
+                     "archives nest deeper than limit \"archivedepth\" (" + std::to_string(limit) +
+                         "); does \"" + name + "\" include itself?");
   if (auto it = st_->archives.find(name); it != st_->archives.end()) {
     const std::vector<RibRequest> body = it->second;
     ++st_->archive_depth;
@@ -64,19 +65,22 @@ void SceneBuilder::ReadArchive(const RibRequest& req) {
   }
   std::filesystem::path rel(name);
   if (rel.is_absolute())
-    throw SceneError(req.loc, req.name, "absolute path \"" + name +
-                                            "\" refused: archives resolve inside the scene's folder");
-  std::filesystem::path base = st_->file_stack.empty() ? root_dir_ : st_->file_stack.back().parent_path();
+    throw SceneError(
+        req.loc, req.name,
+        "absolute path \"" + name + "\" refused: archives resolve inside the scene's folder");
+  std::filesystem::path base =
+      st_->file_stack.empty() ? root_dir_ : st_->file_stack.back().parent_path();
   std::error_code ec;
   std::filesystem::path full = std::filesystem::weakly_canonical(base / rel, ec);
   if (ec) throw SceneError(req.loc, req.name, "cannot resolve \"" + name + "\"");
   auto inside = std::filesystem::relative(full, root_dir_, ec);
   if (ec || inside.empty() || *inside.begin() == "..")
-    throw SceneError(req.loc, req.name, "\"" + name + "\" is outside the scene's folder " +
-                                            root_dir_.string() + "; refused");
+    throw SceneError(
+        req.loc, req.name,
+        "\"" + name + "\" is outside the scene's folder " + root_dir_.string() + "; refused");
   if (!std::filesystem::is_regular_file(full, ec))
-    throw SceneError(req.loc, req.name, "archive \"" + name + "\" not found (looked for " +
-                                            full.string() + ")");
+    throw SceneError(req.loc, req.name,
+                     "archive \"" + name + "\" not found (looked for " + full.string() + ")");
   ++st_->archive_depth;
   try {
     parse_file(full);

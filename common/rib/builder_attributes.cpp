@@ -63,11 +63,16 @@ void SceneBuilder::Orientation(const RibRequest& req) {
   std::string o = take_string(req, 0, "orientation");
   // "lh"/"rh" are absolute; "outside"/"inside" are relative to the current handedness.
   bool flipped = glm::determinant(st_->top().ctm) < 0;
-  if (o == "outside") st_->mut_attrs().orientation_inside = false;
-  else if (o == "inside") st_->mut_attrs().orientation_inside = true;
-  else if (o == "lh") st_->mut_attrs().orientation_inside = flipped;
-  else if (o == "rh") st_->mut_attrs().orientation_inside = !flipped;
-  else throw SceneError(req.loc, req.name, "expected outside, inside, lh or rh");
+  if (o == "outside")
+    st_->mut_attrs().orientation_inside = false;
+  else if (o == "inside")
+    st_->mut_attrs().orientation_inside = true;
+  else if (o == "lh")
+    st_->mut_attrs().orientation_inside = flipped;
+  else if (o == "rh")
+    st_->mut_attrs().orientation_inside = !flipped;
+  else
+    throw SceneError(req.loc, req.name, "expected outside, inside, lh or rh");
 }
 
 void SceneBuilder::ReverseOrientation(const RibRequest&) {
@@ -88,8 +93,10 @@ void SceneBuilder::Attribute(const RibRequest& req) {
     double r = p.get_float("sphere", 0.0f);
     std::string space = p.get_string("coordinatesystem", "object");
     Mat4 m = st_->top().ctm;
-    if (space == "camera") m = Mat4(1.0);
-    else if (space == "world") m = st_->camera_from_world;
+    if (space == "camera")
+      m = Mat4(1.0);
+    else if (space == "world")
+      m = st_->camera_from_world;
     else if (space != "object" && space != "shader") {
       auto it = st_->coordsys.find(space);
       if (it == st_->coordsys.end())
@@ -134,7 +141,8 @@ void SceneBuilder::LightSource(const RibRequest& req) {
     L.kind = LightKind::Spot;
     DVec3 from = transform_point(m, p.get_point("from", DVec3(0.0)));
     DVec3 to = transform_point(m, p.get_point("to", DVec3(0, 0, 1)));
-    if (glm::length(to - from) == 0.0) throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
+    if (glm::length(to - from) == 0.0)
+      throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
     L.from = Vec3(from);
     L.axis = Vec3(glm::normalize(to - from));
     float cone = p.get_float("coneangle", static_cast<float>(radians(30.0)));
@@ -191,9 +199,8 @@ void SceneBuilder::Surface(const RibRequest& req) {
 void SceneBuilder::Displacement(const RibRequest& req) {
   std::string name = take_string(req, 0, "displacement shader name");
   auto p = std::make_shared<ParamList>(ParamList::parse(req, 1, st_->decls));
-  diag_.warn_once("displacement/" + name,
-                  req.loc.str() + ": displacement shader \"" + name +
-                      "\" recorded but not run (no shading language yet)");
+  diag_.warn_once("displacement/" + name, req.loc.str() + ": displacement shader \"" + name +
+                                              "\" recorded but not run (no shading language yet)");
   st_->mut_attrs().displacement = ShaderBinding{name, std::move(p), req.loc};
 }
 

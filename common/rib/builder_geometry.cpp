@@ -12,7 +12,8 @@ namespace {
 
 std::vector<int> int_array(const RibRequest& req, size_t index, const char* what) {
   if (index >= req.args.size() || !req.args[index].is_numeric())
-    throw SceneError(req.loc, req.name, std::string("expected ") + what + " (an array of integers)");
+    throw SceneError(req.loc, req.name,
+                     std::string("expected ") + what + " (an array of integers)");
   std::vector<int> out;
   for (double v : req.args[index].as_numbers()) {
     if (v != std::floor(v) || std::abs(v) > 2e9)
@@ -24,7 +25,8 @@ std::vector<int> int_array(const RibRequest& req, size_t index, const char* what
 
 }  // namespace
 
-void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes, const RibRequest& req) {
+void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes,
+                              const RibRequest& req) {
   if (st_->capture) {  // a time sample of a moving primitive: motion_geometry combines them
     st_->capture->insert(st_->capture->end(), shapes.begin(), shapes.end());
     return;
@@ -53,7 +55,9 @@ void SceneBuilder::Quadric(const RibRequest& req) {
   const std::string& k = req.name;
   if (k == "Sphere" || k == "Cylinder" || k == "Paraboloid") {
     next = take_numbers(req, 0, 4, n);
-    q.kind = k == "Sphere" ? QuadricKind::Sphere : k == "Cylinder" ? QuadricKind::Cylinder : QuadricKind::Paraboloid;
+    q.kind = k == "Sphere"     ? QuadricKind::Sphere
+             : k == "Cylinder" ? QuadricKind::Cylinder
+                               : QuadricKind::Paraboloid;
     q.a = n[0], q.b = n[1], q.c = n[2], q.thetamax = n[3];
   } else if (k == "Cone" || k == "Disk") {
     next = take_numbers(req, 0, 3, n);
@@ -133,9 +137,12 @@ void SceneBuilder::Patch(const RibRequest& req) {
   if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
   std::string type = take_string(req, 0, "patch type");
   PatchMeshSpec spec;
-  if (type == "bilinear") spec.nu = spec.nv = 2;
-  else if (type == "bicubic") spec.bicubic = true, spec.nu = spec.nv = 4;
-  else throw SceneError(req.loc, req.name, "type must be \"bilinear\" or \"bicubic\"");
+  if (type == "bilinear")
+    spec.nu = spec.nv = 2;
+  else if (type == "bicubic")
+    spec.bicubic = true, spec.nu = spec.nv = 4;
+  else
+    throw SceneError(req.loc, req.name, "type must be \"bilinear\" or \"bicubic\"");
   spec.ubasis = st_->top().attrs->ubasis;
   spec.vbasis = st_->top().attrs->vbasis;
   ParamList p = ParamList::parse(req, 1, st_->decls);
@@ -146,8 +153,10 @@ void SceneBuilder::PatchMesh(const RibRequest& req) {
   if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
   std::string type = take_string(req, 0, "patch type");
   PatchMeshSpec spec;
-  if (type == "bicubic") spec.bicubic = true;
-  else if (type != "bilinear") throw SceneError(req.loc, req.name, "type must be \"bilinear\" or \"bicubic\"");
+  if (type == "bicubic")
+    spec.bicubic = true;
+  else if (type != "bilinear")
+    throw SceneError(req.loc, req.name, "type must be \"bilinear\" or \"bicubic\"");
   std::vector<double> n;
   take_numbers(req, 1, 1, n);
   spec.nu = static_cast<int>(n[0]);

@@ -1,9 +1,9 @@
 // SceneBuilder: motion blur (MotionBegin/End around transforms and primitives, and the
 // transforms that move under them), Shutter, DepthOfField and GeometricApproximation.
+#include <algorithm>
+
 #include "common/rib/scene_builder.h"
 #include "common/rib/scene_builder_state.h"
-
-#include <algorithm>
 
 namespace reyes {
 
@@ -28,8 +28,8 @@ std::vector<float> union_of(const std::vector<float>& a, const std::vector<float
 }
 
 bool is_relative_transform(const std::string& n) {
-  return n == "Translate" || n == "Rotate" || n == "Scale" || n == "Skew" || n == "ConcatTransform" ||
-         n == "Perspective";
+  return n == "Translate" || n == "Rotate" || n == "Scale" || n == "Skew" ||
+         n == "ConcatTransform" || n == "Perspective";
 }
 
 }  // namespace
@@ -55,19 +55,31 @@ void SceneBuilder::MotionEnd(const RibRequest& req) {
   st_->motion_block.clear();
   if (block.empty()) return;
   if (block.size() != times.size())
-    throw SceneError(block[0].loc, "MotionBegin", "gives " + std::to_string(times.size()) +
-                                                      " times but the block holds " +
-                                                      std::to_string(block.size()) + " requests");
+    throw SceneError(block[0].loc, "MotionBegin",
+                     "gives " + std::to_string(times.size()) + " times but the block holds " +
+                         std::to_string(block.size()) + " requests");
   for (const auto& r : block)
     if (r.name != block[0].name)
-      throw SceneError(r.loc, r.name, "a motion block must repeat one request (found " +
-                                          block[0].name + " and " + r.name + ")");
+      throw SceneError(r.loc, r.name,
+                       "a motion block must repeat one request (found " + block[0].name + " and " +
+                           r.name + ")");
   const std::string& name = block[0].name;
-  static const std::set<std::string> transforms = {"Translate", "Rotate", "Scale", "Skew",
-                                                   "ConcatTransform", "Transform", "Identity", "Perspective"};
-  static const std::set<std::string> geometry = {"Sphere", "Cone", "Cylinder", "Hyperboloid", "Paraboloid",
-                                                 "Disk", "Torus", "Polygon", "GeneralPolygon", "PointsPolygons",
-                                                 "PointsGeneralPolygons", "Patch", "PatchMesh"};
+  static const std::set<std::string> transforms = {"Translate", "Rotate",          "Scale",
+                                                   "Skew",      "ConcatTransform", "Transform",
+                                                   "Identity",  "Perspective"};
+  static const std::set<std::string> geometry = {"Sphere",
+                                                 "Cone",
+                                                 "Cylinder",
+                                                 "Hyperboloid",
+                                                 "Paraboloid",
+                                                 "Disk",
+                                                 "Torus",
+                                                 "Polygon",
+                                                 "GeneralPolygon",
+                                                 "PointsPolygons",
+                                                 "PointsGeneralPolygons",
+                                                 "Patch",
+                                                 "PatchMesh"};
   if (times.size() == 1) {
     dispatch(block[0]);
   } else if (transforms.count(name)) {
@@ -86,7 +98,8 @@ void SceneBuilder::MotionEnd(const RibRequest& req) {
   }
 }
 
-void SceneBuilder::motion_transform(const std::vector<RibRequest>& reqs, const std::vector<float>& times) {
+void SceneBuilder::motion_transform(const std::vector<RibRequest>& reqs,
+                                    const std::vector<float>& times) {
   auto& gs = st_->top();
   const size_t n = reqs.size();
   if (!gs.ctm_keys.empty() && gs.ctm_times != times) {
@@ -103,7 +116,8 @@ void SceneBuilder::motion_transform(const std::vector<RibRequest>& reqs, const s
     }
     std::vector<float> all = union_of(times, gs.ctm_times);
     std::vector<Mat4> keys;
-    for (float t : all) keys.push_back(transform_at(gs.ctm_keys, gs.ctm_times, t) * transform_at(own, times, t));
+    for (float t : all)
+      keys.push_back(transform_at(gs.ctm_keys, gs.ctm_times, t) * transform_at(own, times, t));
     gs.ctm = keys[0];
     gs.ctm_keys = keys;
     gs.ctm_times = all;
@@ -126,8 +140,8 @@ void SceneBuilder::motion_transform(const std::vector<RibRequest>& reqs, const s
   gs.ctm_times = moves ? times : std::vector<float>{};
 }
 
-void SceneBuilder::motion_geometry(const std::vector<RibRequest>& reqs, const std::vector<float>& times,
-                                   const std::vector<Mat4>& ctms) {
+void SceneBuilder::motion_geometry(const std::vector<RibRequest>& reqs,
+                                   const std::vector<float>& times, const std::vector<Mat4>& ctms) {
   auto& gs = st_->top();
   const Mat4 keep = gs.ctm;
   const size_t n = reqs.size();
@@ -147,7 +161,8 @@ void SceneBuilder::motion_geometry(const std::vector<RibRequest>& reqs, const st
   gs.ctm = keep;
   for (size_t k = 1; k < n; ++k)
     if (caps[k].size() != caps[0].size())
-      throw SceneError(reqs[k].loc, reqs[k].name, "the time samples of a moving primitive must have the same topology");
+      throw SceneError(reqs[k].loc, reqs[k].name,
+                       "the time samples of a moving primitive must have the same topology");
   const size_t before = st_->primitives.size();
   add_shapes(caps[0], reqs[0]);
   for (size_t j = 0; j < caps[0].size(); ++j) {
@@ -189,8 +204,10 @@ void SceneBuilder::GeometricApproximation(const RibRequest& req) {
   std::vector<double> n;
   take_numbers(req, 1, 1, n);
   if (n[0] < 0) throw SceneError(req.loc, req.name, "value must not be negative");
-  if (type == "motionfactor") st_->mut_attrs().motion_factor = static_cast<float>(n[0]);
-  else if (type == "focusfactor") st_->mut_attrs().focus_factor = static_cast<float>(n[0]);
+  if (type == "motionfactor")
+    st_->mut_attrs().motion_factor = static_cast<float>(n[0]);
+  else if (type == "focusfactor")
+    st_->mut_attrs().focus_factor = static_cast<float>(n[0]);
   else
     diag_.warn_once("geomapprox/" + type, req.loc.str() + ": GeometricApproximation \"" + type +
                                               "\" is not supported; ignored");

@@ -85,8 +85,7 @@ void SceneBuilder::Projection(const RibRequest& req) {
 void SceneBuilder::Clipping(const RibRequest& req) {
   std::vector<double> n;
   take_numbers(req, 0, 2, n);
-  if (!(n[0] > 0) || !(n[1] > n[0]))
-    throw SceneError(req.loc, req.name, "need 0 < near < far");
+  if (!(n[0] > 0) || !(n[1] > n[0])) throw SceneError(req.loc, req.name, "need 0 < near < far");
   st_->options.near_clip = n[0];
   st_->options.far_clip = n[1];
 }
@@ -97,9 +96,10 @@ void SceneBuilder::PixelSamples(const RibRequest& req) {
   int lim = st_->options.limits.max_pixel_samples;
   for (double v : n)
     if (v > lim)
-      throw SceneError(req.loc, req.name, std::to_string(static_cast<long long>(v)) +
-                                              " samples per axis exceed limit \"pixelsamples\" (" +
-                                              std::to_string(lim) + ")");
+      throw SceneError(req.loc, req.name,
+                       std::to_string(static_cast<long long>(v)) +
+                           " samples per axis exceed limit \"pixelsamples\" (" +
+                           std::to_string(lim) + ")");
   st_->options.xsamples = std::max(1, static_cast<int>(std::lround(n[0])));
   st_->options.ysamples = std::max(1, static_cast<int>(std::lround(n[1])));
 }
@@ -110,8 +110,8 @@ void SceneBuilder::PixelFilter(const RibRequest& req) {
   take_numbers(req, 1, 2, n);
   auto kind = filter_by_name(name);
   if (!kind) {
-    diag_.warn_once("filter/" + name,
-                    req.loc.str() + ": PixelFilter \"" + name + "\" is not supported; using gaussian");
+    diag_.warn_once("filter/" + name, req.loc.str() + ": PixelFilter \"" + name +
+                                          "\" is not supported; using gaussian");
     kind = FilterKind::Gaussian;
   }
   if (!(n[0] >= 0 && n[1] >= 0 && n[0] <= 32 && n[1] <= 32))
@@ -134,7 +134,8 @@ void SceneBuilder::Quantize(const RibRequest& req) {
   if (n[0] < 0 || n[2] < n[1]) throw SceneError(req.loc, req.name, "need one >= 0 and min <= max");
   QuantizeSpec q{static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2]),
                  static_cast<float>(n[3])};
-  if (type == "rgba") st_->options.quantize_rgba = q;
+  if (type == "rgba")
+    st_->options.quantize_rgba = q;
   else if (type != "z")
     diag_.warn_once("quantize/" + type, req.loc.str() + ": Quantize \"" + type + "\" ignored");
 }
@@ -192,7 +193,8 @@ void SceneBuilder::Option(const RibRequest& req) {
   if (name == "limits") {
     Limits& L = st_->options.limits;
     if (const Param* b = p.find("bucketsize")) {
-      if (b->nums.size() < 2 || b->nums[0] < 1 || b->nums[1] < 1 || b->nums[0] > 4096 || b->nums[1] > 4096)
+      if (b->nums.size() < 2 || b->nums[0] < 1 || b->nums[1] < 1 || b->nums[0] > 4096 ||
+          b->nums[1] > 4096)
         throw SceneError(req.loc, req.name, "\"bucketsize\" needs two sizes in [1, 4096]");
       L.bucket_w = static_cast<int>(b->nums[0]);
       L.bucket_h = static_cast<int>(b->nums[1]);
@@ -200,8 +202,9 @@ void SceneBuilder::Option(const RibRequest& req) {
     auto int_limit = [&](const char* key, int& dst, int lo, int hi) {
       if (const Param* q = p.find(key)) {
         if (q->nums.empty() || q->nums[0] < lo || q->nums[0] > hi)
-          throw SceneError(req.loc, req.name, std::string("\"") + key + "\" must be in [" +
-                                                  std::to_string(lo) + ", " + std::to_string(hi) + "]");
+          throw SceneError(req.loc, req.name,
+                           std::string("\"") + key + "\" must be in [" + std::to_string(lo) + ", " +
+                               std::to_string(hi) + "]");
         dst = static_cast<int>(q->nums[0]);
       }
     };
@@ -221,7 +224,8 @@ void SceneBuilder::Option(const RibRequest& req) {
       L.max_rib_bytes = static_cast<long long>(q->nums[0]);
   } else {
     for (const Param& prm : p.params()) p.mark_used(prm.name);
-    diag_.warn_once("option/" + name, req.loc.str() + ": Option \"" + name + "\" is not supported; ignored");
+    diag_.warn_once("option/" + name,
+                    req.loc.str() + ": Option \"" + name + "\" is not supported; ignored");
   }
   p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
 }
@@ -264,7 +268,8 @@ void SceneBuilder::WorldBegin(const RibRequest& req) {
 
 void SceneBuilder::WorldEnd(const RibRequest& req) {
   if (!st_->in_world || st_->blocks.empty() || st_->blocks.back() != State::Block::World)
-    throw SceneError(req.loc, req.name, "without a matching WorldBegin (or an unclosed block inside)");
+    throw SceneError(req.loc, req.name,
+                     "without a matching WorldBegin (or an unclosed block inside)");
   st_->blocks.pop_back();
   st_->stack.pop_back();
   st_->in_world = false;

@@ -36,12 +36,18 @@ std::optional<ParamDecl> parse_decl(const std::string& text) {
   size_t i = 0;
   if (words.size() == 2) {
     const std::string& c = words[0];
-    if (c == "constant") d.cls = StorageClass::Constant;
-    else if (c == "uniform") d.cls = StorageClass::Uniform;
-    else if (c == "varying") d.cls = StorageClass::Varying;
-    else if (c == "vertex") d.cls = StorageClass::Vertex;
-    else if (c == "facevarying") d.cls = StorageClass::FaceVarying;
-    else return std::nullopt;
+    if (c == "constant")
+      d.cls = StorageClass::Constant;
+    else if (c == "uniform")
+      d.cls = StorageClass::Uniform;
+    else if (c == "varying")
+      d.cls = StorageClass::Varying;
+    else if (c == "vertex")
+      d.cls = StorageClass::Vertex;
+    else if (c == "facevarying")
+      d.cls = StorageClass::FaceVarying;
+    else
+      return std::nullopt;
     i = 1;
   }
   std::string t = words[i];
@@ -57,16 +63,26 @@ std::optional<ParamDecl> parse_decl(const std::string& text) {
     if (d.array_len < 1 || d.array_len > 1 << 16) return std::nullopt;
     t = t.substr(0, br);
   }
-  if (t == "float") d.type = ParamType::Float;
-  else if (t == "integer" || t == "int") d.type = ParamType::Integer;
-  else if (t == "string") d.type = ParamType::String;
-  else if (t == "color") d.type = ParamType::Color;
-  else if (t == "point") d.type = ParamType::Point;
-  else if (t == "vector") d.type = ParamType::Vector;
-  else if (t == "normal") d.type = ParamType::Normal;
-  else if (t == "hpoint") d.type = ParamType::HPoint;
-  else if (t == "matrix") d.type = ParamType::Matrix;
-  else return std::nullopt;
+  if (t == "float")
+    d.type = ParamType::Float;
+  else if (t == "integer" || t == "int")
+    d.type = ParamType::Integer;
+  else if (t == "string")
+    d.type = ParamType::String;
+  else if (t == "color")
+    d.type = ParamType::Color;
+  else if (t == "point")
+    d.type = ParamType::Point;
+  else if (t == "vector")
+    d.type = ParamType::Vector;
+  else if (t == "normal")
+    d.type = ParamType::Normal;
+  else if (t == "hpoint")
+    d.type = ParamType::HPoint;
+  else if (t == "matrix")
+    d.type = ParamType::Matrix;
+  else
+    return std::nullopt;
   return d;
 }
 
@@ -86,8 +102,8 @@ Declarations::Declarations() {
   decl("constantwidth", "constant float");
   // Standard shader parameters.
   for (const char* f : {"Ka", "Kd", "Ks", "Kr", "roughness", "intensity", "coneangle",
-                        "conedeltaangle", "beamdistribution", "fov", "radius", "sphere",
-                        "gridsize", "eyesplits", "shadingrate", "othreshold"})
+                        "conedeltaangle", "beamdistribution", "fov", "radius", "sphere", "gridsize",
+                        "eyesplits", "shadingrate", "othreshold"})
     decl(f, "uniform float");
   decl("lightcolor", "uniform color");
   decl("specularcolor", "uniform color");
@@ -137,11 +153,15 @@ ParamList ParamList::parse(const RibRequest& req, size_t first, const Declaratio
     }
     bool want_string = p.decl.type == ParamType::String;
     if (want_string && val.is_numeric())
-      throw SceneError(req.loc, req.name, "parameter \"" + p.name + "\" expects strings, got numbers");
+      throw SceneError(req.loc, req.name,
+                       "parameter \"" + p.name + "\" expects strings, got numbers");
     if (!want_string && !val.is_numeric())
-      throw SceneError(req.loc, req.name, "parameter \"" + p.name + "\" expects numbers, got strings");
-    if (want_string) p.strs = val.as_strings();
-    else p.nums = val.as_numbers();
+      throw SceneError(req.loc, req.name,
+                       "parameter \"" + p.name + "\" expects numbers, got strings");
+    if (want_string)
+      p.strs = val.as_strings();
+    else
+      p.nums = val.as_numbers();
     out.params_.push_back(std::move(p));
   }
   out.used_.assign(out.params_.size(), false);
@@ -196,9 +216,9 @@ void ParamList::report_unused(Diagnostics& diag, const SourceLoc& loc,
                               const std::string& request) const {
   for (size_t i = 0; i < params_.size(); ++i)
     if (!used_[i])
-      diag.warn_once(request + "/" + params_[i].name,
-                     loc.str() + ": " + request + ": unknown parameter \"" + params_[i].name +
-                         "\" ignored");
+      diag.warn_once(
+          request + "/" + params_[i].name,
+          loc.str() + ": " + request + ": unknown parameter \"" + params_[i].name + "\" ignored");
 }
 
 }  // namespace reyes

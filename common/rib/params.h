@@ -59,7 +59,8 @@ class ParamList {
 
   const std::vector<Param>& params() const { return params_; }
   // Warns, naming the request and location, for every parameter nothing asked for.
-  void report_unused(class Diagnostics& diag, const SourceLoc& loc, const std::string& request) const;
+  void report_unused(class Diagnostics& diag, const SourceLoc& loc,
+                     const std::string& request) const;
   void mark_used(const std::string& name) const;
 
  private:

@@ -33,13 +33,20 @@ class Parser {
 
   static std::string describe(const RibToken& t) {
     switch (t.kind) {
-      case RibToken::Kind::Number: return "number";
-      case RibToken::Kind::String: return "string \"" + t.text + "\"";
-      case RibToken::Kind::ArrayBegin: return "'['";
-      case RibToken::Kind::ArrayEnd: return "']'";
-      case RibToken::Kind::Name: return "'" + t.text + "'";
-      case RibToken::Kind::End: return "end of file";
-      case RibToken::Kind::Error: return t.text;
+      case RibToken::Kind::Number:
+        return "number";
+      case RibToken::Kind::String:
+        return "string \"" + t.text + "\"";
+      case RibToken::Kind::ArrayBegin:
+        return "'['";
+      case RibToken::Kind::ArrayEnd:
+        return "']'";
+      case RibToken::Kind::Name:
+        return "'" + t.text + "'";
+      case RibToken::Kind::End:
+        return "end of file";
+      case RibToken::Kind::Error:
+        return t.text;
     }
     return "?";
   }

@@ -20,8 +20,9 @@ size_t take_numbers(const RibRequest& req, size_t first, size_t count, std::vect
     ++i;
   }
   if (out.size() < count)
-    throw SceneError(req.loc, req.name, "expected " + std::to_string(count) + " numbers, got " +
-                                            std::to_string(out.size()));
+    throw SceneError(
+        req.loc, req.name,
+        "expected " + std::to_string(count) + " numbers, got " + std::to_string(out.size()));
   for (size_t k = 0; k < count; ++k)
     if (!std::isfinite(out[k]))
       throw SceneError(req.loc, req.name, "argument " + std::to_string(k + 1) + " is not finite");
@@ -40,7 +41,8 @@ std::string take_handle(const RibRequest& req, size_t index) {
   const RibValue& v = req.args[index];
   if (v.is_string()) return v.string;
   auto nums = v.as_numbers();
-  if (nums.size() != 1) throw SceneError(req.loc, req.name, "handle must be one number or a string");
+  if (nums.size() != 1)
+    throw SceneError(req.loc, req.name, "handle must be one number or a string");
   return std::to_string(static_cast<long long>(nums[0]));
 }
 
@@ -221,13 +223,15 @@ void SceneBuilder::request(const RibRequest& req) {
 
 namespace {
 bool is_transform_request(const std::string& n) {
-  return n == "Translate" || n == "Rotate" || n == "Scale" || n == "Skew" || n == "ConcatTransform" ||
-         n == "Transform" || n == "Identity" || n == "Perspective" || n == "CoordSysTransform";
+  return n == "Translate" || n == "Rotate" || n == "Scale" || n == "Skew" ||
+         n == "ConcatTransform" || n == "Transform" || n == "Identity" || n == "Perspective" ||
+         n == "CoordSysTransform";
 }
 bool is_geometry_request(const std::string& n) {
-  return n == "Sphere" || n == "Cone" || n == "Cylinder" || n == "Hyperboloid" || n == "Paraboloid" ||
-         n == "Disk" || n == "Torus" || n == "Polygon" || n == "GeneralPolygon" || n == "PointsPolygons" ||
-         n == "PointsGeneralPolygons" || n == "Patch" || n == "PatchMesh";
+  return n == "Sphere" || n == "Cone" || n == "Cylinder" || n == "Hyperboloid" ||
+         n == "Paraboloid" || n == "Disk" || n == "Torus" || n == "Polygon" ||
+         n == "GeneralPolygon" || n == "PointsPolygons" || n == "PointsGeneralPolygons" ||
+         n == "Patch" || n == "PatchMesh";
 }
 }  // namespace
 
@@ -279,7 +283,8 @@ void SceneBuilder::parse_text(const std::string& text, const std::string& name) 
 
 BuildResult SceneBuilder::finish() {
   if (st_->in_world) {
-    SourceLoc loc{st_->file_stack.empty() ? std::string("<input>") : st_->file_stack.back().string(), 0};
+    SourceLoc loc{
+        st_->file_stack.empty() ? std::string("<input>") : st_->file_stack.back().string(), 0};
     diag_.warn("missing WorldEnd at end of input; rendering the open frame");
     emit_frame(loc);
   }
@@ -298,10 +303,14 @@ void SceneBuilder::Unsupported(const RibRequest& req) {
 
 void SceneBuilder::ErrorHandler(const RibRequest& req) {
   std::string h = take_string(req, 0, "handler name");
-  if (h == "ignore") st_->policy = ErrorPolicy::Ignore;
-  else if (h == "print") st_->policy = ErrorPolicy::Print;
-  else if (h == "abort") st_->policy = ErrorPolicy::Abort;
-  else throw SceneError(req.loc, req.name, "unknown handler \"" + h + "\" (abort, print, ignore)");
+  if (h == "ignore")
+    st_->policy = ErrorPolicy::Ignore;
+  else if (h == "print")
+    st_->policy = ErrorPolicy::Print;
+  else if (h == "abort")
+    st_->policy = ErrorPolicy::Abort;
+  else
+    throw SceneError(req.loc, req.name, "unknown handler \"" + h + "\" (abort, print, ignore)");
 }
 
 void SceneBuilder::Declare(const RibRequest& req) {

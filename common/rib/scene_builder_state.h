@@ -1,8 +1,8 @@
 #pragma once
 // The graphics state of the scene builder (private to the builder's .cpp files).
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 

@@ -68,16 +68,29 @@ RibToken RibTokenizer::read_string() {
     if (c == '\\' && pos_ < text_.size()) {
       char e = text_[pos_++];
       switch (e) {
-        case 'n': tok.text += '\n'; break;
-        case 't': tok.text += '\t'; break;
-        case 'r': tok.text += '\r'; break;
-        case 'b': tok.text += '\b'; break;
-        case 'f': tok.text += '\f'; break;
-        case '\n': ++line_; break;  // line continuation
+        case 'n':
+          tok.text += '\n';
+          break;
+        case 't':
+          tok.text += '\t';
+          break;
+        case 'r':
+          tok.text += '\r';
+          break;
+        case 'b':
+          tok.text += '\b';
+          break;
+        case 'f':
+          tok.text += '\f';
+          break;
+        case '\n':
+          ++line_;
+          break;  // line continuation
         default:
           if (e >= '0' && e <= '7') {
             int v = e - '0';
-            for (int k = 0; k < 2 && pos_ < text_.size() && text_[pos_] >= '0' && text_[pos_] <= '7'; ++k)
+            for (int k = 0;
+                 k < 2 && pos_ < text_.size() && text_[pos_] >= '0' && text_[pos_] <= '7'; ++k)
               v = v * 8 + (text_[pos_++] - '0');
             tok.text += static_cast<char>(v);
           } else {
@@ -123,7 +136,8 @@ RibToken RibTokenizer::read_number_or_name() {
   return tok;
 }
 
-static std::string inflate_gzip(const std::string& data, const std::string& path, size_t max_bytes) {
+static std::string inflate_gzip(const std::string& data, const std::string& path,
+                                size_t max_bytes) {
   z_stream zs{};
   if (inflateInit2(&zs, 15 + 32) != Z_OK) throw std::runtime_error(path + ": cannot start zlib");
   zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));

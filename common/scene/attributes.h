@@ -29,11 +29,11 @@ struct Attributes {
   bool matte = false;
   bool smooth_shading = true;  // ShadingInterpolation "smooth" (default here) or "constant"
   std::shared_ptr<const SurfaceShader> surface;
-  ShaderBinding displacement;  // recorded; run by the shading-language work
+  ShaderBinding displacement;       // recorded; run by the shading-language work
   double displacement_bound = 0.0;  // camera-space units
   // True only when a displacement shader will really run: the bound grows only then.
   bool displaces = false;
-  std::vector<int> lights;          // indices into Scene::lights that are on
+  std::vector<int> lights;  // indices into Scene::lights that are on
   Basis ubasis, vbasis;
   std::string identifier;  // Attribute "identifier" "name"
   // GeometricApproximation: coarser dicing where blur hides detail (0 = off).

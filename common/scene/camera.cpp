@@ -6,8 +6,8 @@ namespace reyes {
 
 Camera::Camera(const Options& opt) {
   perspective_ = opt.projection == ProjectionKind::Perspective;
-  double aspect = opt.frame_aspect ? *opt.frame_aspect
-                                   : double(opt.xres) * opt.pixel_aspect / double(opt.yres);
+  double aspect =
+      opt.frame_aspect ? *opt.frame_aspect : double(opt.xres) * opt.pixel_aspect / double(opt.yres);
   double l, r, b, t;
   if (opt.screen_window) {
     l = (*opt.screen_window)[0];

@@ -13,9 +13,9 @@ enum class LightKind { Ambient, Distant, Point, Spot };
 struct LightShader {
   LightKind kind = LightKind::Ambient;
   std::string name;
-  Color color{1.0f};  // intensity * lightcolor
-  Vec3 from{0.0f};    // camera space position
-  Vec3 axis{0.0f, 0.0f, 1.0f};  // normalized from -> to, camera space
+  Color color{1.0f};                            // intensity * lightcolor
+  Vec3 from{0.0f};                              // camera space position
+  Vec3 axis{0.0f, 0.0f, 1.0f};                  // normalized from -> to, camera space
   float cos_outside = 0.0f, cos_inside = 0.0f;  // spotlight cone
   float beam_distribution = 2.0f;
 };

@@ -65,7 +65,9 @@ class NullSurface : public StandardSurface {
 class DefaultSurface : public StandardSurface {
  public:
   explicit DefaultSurface(const ParamList& p)
-      : StandardSurface("defaultsurface"), Kd_(p.get_float("Kd", 0.8f)), Ka_(p.get_float("Ka", 0.2f)) {}
+      : StandardSurface("defaultsurface"),
+        Kd_(p.get_float("Kd", 0.8f)),
+        Ka_(p.get_float("Ka", 0.2f)) {}
   void shade(Grid& g, const std::vector<const LightShader*>&, bool perspective) const override {
     const size_t n = g.P.size();
     g.Ci.resize(n);
