@@ -36,12 +36,15 @@ std::shared_ptr<const JobScenes> SceneCache::get(const std::string& job_id,
   if (!materialize_bundle(manifest, blobs_, job_dir, error)) return nullptr;
   auto js = std::make_shared<JobScenes>();
   js->job_id = job_id;
+  js->root = (job_dir / "").string();
   Diagnostics diag;
   diag.set_quiet(true);
   js->built = load_rib_file(job_dir / manifest.scene, diag);
   ++parses_;
   if (!js->built.ok()) {
     *error = js->built.errors.empty() ? "scene error" : js->built.errors[0];
+    // Name files as the user knows them: relative to the bundle, not this cache.
+    for (size_t at; (at = error->find(js->root)) != std::string::npos;) error->erase(at, js->root.size());
     *scene_error = true;
     return nullptr;
   }

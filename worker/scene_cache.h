@@ -17,6 +17,7 @@ namespace reyes {
 
 struct JobScenes {
   std::string job_id;
+  std::string root;  // the folder the bundle is materialized in, with a trailing '/'
   BuildResult built;
   std::vector<std::unique_ptr<FrameSetup>> setups;  // one per frame, made once
 };

@@ -348,6 +348,9 @@ int Worker::run() {
                 std::lock_guard lock(work->mu);
                 work->failed = true;
                 work->message = e.what();
+                const std::string& root = work->scenes->root;  // bundle-relative file names
+                for (size_t at; (at = work->message.find(root)) != std::string::npos;)
+                  work->message.erase(at, root.size());
               }
             }
             if (--work->remaining == 0) {

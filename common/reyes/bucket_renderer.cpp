@@ -80,7 +80,8 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
     while (!stack.empty()) {
       Piece piece = stack.back();
       stack.pop_back();
-      ++st.pieces;
+      if ((++st.pieces & 1023) == 0 && ctx.cancelled && ctx.cancelled->load())
+        throw LimitError("bucket abandoned: another bucket of the frame failed");
       Box3 b = piece_bound(piece);
       if (b.empty() || !b.finite()) continue;
       if (!cam.perspective() || b.lo.z >= cam.near_clip())
@@ -89,7 +90,11 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
       if (d.eye_culled) ++st.eye_culled;
       if (d.action == TessAction::Cull) continue;
       if (d.action != TessAction::Dice) {
-        ++st.splits;
+        if (++st.splits > static_cast<uint64_t>(opt.limits.max_bucket_splits))
+          throw LimitError(prim.loc.str() + ": " + prim.shape->kind() + " needs more than " +
+                           std::to_string(opt.limits.max_bucket_splits) +
+                           " splits in one bucket, over limit \"bucketsplits\" (geometry far off "
+                           "screen that moves or blurs across it?)");
         split_piece(piece, d.action, stack, d.eye_split);
         continue;
       }

@@ -1,6 +1,7 @@
 #pragma once
 // Renders one bucket from the scene alone: bound -> split -> dice -> shade -> sample ->
 // resolve. No I/O and no globals; the same inputs give the same tile on any machine.
+#include <atomic>
 #include <cstdint>
 
 #include "common/core/diagnostics.h"
@@ -24,6 +25,8 @@ struct BucketContext {
   BucketStats stats;
   // Grids shared with neighbouring buckets; optional (nullptr: dice everything here).
   GridCache* grids = nullptr;
+  // Set by the caller to stop early (another bucket of the frame failed); optional.
+  const std::atomic<bool>* cancelled = nullptr;
 };
 
 Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect& bucket,

@@ -34,6 +34,7 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
   std::mutex mu;
   std::atomic<int> done{0};
   std::exception_ptr failure;
+  std::atomic<bool> failed{false};
   int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
   arena.execute([&] {
@@ -46,6 +47,7 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
         try {
           BucketContext ctx;
           ctx.grids = cache.get();
+          ctx.cancelled = &failed;
           Tile tile = render_bucket(scene, setup, buckets[i], ctx);
           std::lock_guard lock(mu);
           result.image.place(tile);
@@ -55,6 +57,7 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
         } catch (...) {
           std::lock_guard lock(mu);
           if (!failure) failure = std::current_exception();
+          failed = true;
         }
       }
     });

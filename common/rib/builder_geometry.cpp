@@ -40,11 +40,11 @@ void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes,
     p.shape = s;
     p.attrs = attrs;
     p.maybe_transparent = attrs->maybe_transparent();
+    p.loc = req.loc;
     for (const ShapeVar& v : s->vars)
       if (v.name == "Os") p.maybe_transparent = true;
     st_->primitives.push_back(std::move(p));
   }
-  (void)req;
 }
 
 void SceneBuilder::Quadric(const RibRequest& req) {

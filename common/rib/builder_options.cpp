@@ -222,6 +222,8 @@ void SceneBuilder::Option(const RibRequest& req) {
       L.max_bucket_bytes = static_cast<long long>(q->nums[0]);
     if (const Param* q = p.find("ribbytes"); q && !q->nums.empty())
       L.max_rib_bytes = static_cast<long long>(q->nums[0]);
+    if (const Param* q = p.find("bucketsplits"); q && !q->nums.empty())
+      L.max_bucket_splits = std::max(1LL, static_cast<long long>(q->nums[0]));
   } else {
     for (const Param& prm : p.params()) p.mark_used(prm.name);
     diag_.warn_once("option/" + name,

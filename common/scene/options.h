@@ -44,6 +44,7 @@ struct Limits {
   int max_archive_depth = 64;           // "archivedepth"
   long long max_bucket_bytes = 512LL << 20;  // "bucketmemory"
   long long max_rib_bytes = 1LL << 30;       // "ribbytes"
+  long long max_bucket_splits = 100000;      // "bucketsplits": splits one bucket may make
 };
 
 enum class ProjectionKind { Perspective, Orthographic };

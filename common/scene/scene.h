@@ -18,6 +18,7 @@ struct ScenePrimitive {
   std::vector<std::shared_ptr<const Shape>> keys;
   std::vector<float> times;
   bool moves() const { return keys.size() > 1; }
+  SourceLoc loc;  // where the scene made it, for error messages
   std::shared_ptr<const Attributes> attrs;
   // Whether any sample of this primitive can be less than fully opaque (A-buffer needed).
   bool maybe_transparent = false;
