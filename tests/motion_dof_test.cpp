@@ -150,5 +150,24 @@ TEST(DepthOfField, NoLensSamplesWithoutDepthOfField) {
   EXPECT_TRUE(built2.frames[0]->camera.depth_of_field());
 }
 
+TEST(MotionBlur, MotionFarBeyondTheFrameFailsFastWithTheLimit) {
+  // Off-axis geometry that sweeps across the whole frame cannot be culled: splitting is
+  // bounded by "bucketsplits" and the error names it and the primitive's line.
+  Diagnostics diag;
+  auto built = test::load_text(
+      "Format 32 32 1\nProjection \"perspective\" \"fov\" 60\nShutter 0 1\n"
+      "Option \"limits\" \"bucketsplits\" 2000\nWorldBegin\nMotionBegin [0 1]\n"
+      "Translate -1e6 0 5\nTranslate 1e6 0 5\nMotionEnd\nSphere 1 -1 1 360\nWorldEnd\n",
+      diag);
+  ASSERT_TRUE(built.ok());
+  try {
+    render_frame(*built.frames[0], RenderSettings{});
+    FAIL() << "expected the limit";
+  } catch (const LimitError& e) {
+    EXPECT_NE(std::string(e.what()).find("bucketsplits"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("test.rib:10"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace reyes

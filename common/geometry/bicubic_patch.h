@@ -13,6 +13,7 @@ class BicubicPatch : public Shape {
   explicit BicubicPatch(const std::array<DVec3, 16>& cp) : cp_(cp) {}
   const char* kind() const override { return "Patch"; }
   Box3 bound(const ParamRange& r) const override;
+  int min_dice() const override { return 4; }
   void eval(const ParamRange& r, int nu, int nv, SurfaceSamples& out) const override;
 
  private:

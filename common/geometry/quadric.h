@@ -23,6 +23,7 @@ class QuadricShape : public Shape {
   QuadricShape(const QuadricParams& q, const Mat4& camera_from_object);
   const char* kind() const override;
   Box3 bound(const ParamRange& r) const override;
+  int min_dice() const override { return 8; }
   void eval(const ParamRange& r, int nu, int nv, SurfaceSamples& out) const override;
   // Object-space point and derivatives at (u, v).
   void eval_object(double u, double v, DVec3& P, DVec3& dPdu, DVec3& dPdv) const;

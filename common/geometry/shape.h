@@ -46,6 +46,10 @@ class Shape {
   // Positions and analytic derivatives at the (nu+1) x (nv+1) vertices of `r`, camera space,
   // row-major in v then u. Derivatives are with respect to the shape's own (u, v).
   virtual void eval(const ParamRange& r, int nu, int nv, SurfaceSamples& out) const = 0;
+  // Fewest micropolygons along u (and v) over the whole parameter range, however small the
+  // shape is on screen: a curved shape diced too coarsely degenerates (a sphere as one
+  // micropolygon has its four corners on the poles and the seam).
+  virtual int min_dice() const { return 1; }
 
   std::vector<ShapeVar> vars;
   // True when the geometric normal dPdu x dPdv points inward (Orientation, handedness).
