@@ -144,9 +144,10 @@ TEST(AnalyticImage, SidesOneCullsBackFaces) {
 
 TEST(AnalyticImage, OnePixelImageWithGridsizeOneStillCovers) {
   // A whole sphere smaller than a pixel must not collapse into one degenerate micropolygon.
-  auto out = render_text("Format 1 1 1\nPixelSamples 1 1\nPixelFilter \"box\" 0 0\n"
-                         "Option \"limits\" \"gridsize\" 1\nWorldBegin\nSurface \"constant\"\n"
-                         "Translate 0 0 5\nSphere 1 -1 1 360\nWorldEnd\n");
+  auto out = render_text(
+      "Format 1 1 1\nPixelSamples 1 1\nPixelFilter \"box\" 0 0\n"
+      "Option \"limits\" \"gridsize\" 1\nWorldBegin\nSurface \"constant\"\n"
+      "Translate 0 0 5\nSphere 1 -1 1 360\nWorldEnd\n");
   EXPECT_FLOAT_EQ(pixel(out.frame.image, 0, 0, 3), 1.0f);
 }
 

@@ -14,6 +14,12 @@ using test::pixel;
 using test::render_text;
 using test::Rendered;
 
+double coverage(const FrameImage& im) {
+  double c = 0;
+  for (size_t i = 3; i < im.rgba().size(); i += 4) c += im.rgba()[i];
+  return c;
+}
+
 TEST(MotionBlur, MovingSquareGivesTheLinearRamp) {
   // 200 pixels per unit; a 0.5-wide square moves 0.5 to the right over the shutter.
   std::string rib =
@@ -102,12 +108,6 @@ const char* kDofCamera =
     "Format 200 200 1\nProjection \"perspective\" \"fov\" 90\nPixelSamples 8 8\n"
     "PixelFilter \"box\" 1 1\n";
 
-double coverage(const FrameImage& im) {
-  double c = 0;
-  for (size_t i = 3; i < im.rgba().size(); i += 4) c += im.rgba()[i];
-  return c;
-}
-
 TEST(DepthOfField, OutOfFocusDiskSpreadsOverTheCircleOfConfusionAndKeepsItsCoverage) {
   std::string body = "WorldBegin\nSurface \"constant\"\nTranslate 0 0 10\nDisk 0 3 360\nWorldEnd\n";
   auto sharp = render_text(std::string(kDofCamera) + body);
@@ -148,6 +148,61 @@ TEST(DepthOfField, NoLensSamplesWithoutDepthOfField) {
   EXPECT_FALSE(built.frames[0]->camera.depth_of_field());
   auto built2 = test::load_text(std::string(kDofCamera) + "DepthOfField 2.8 0.05 10\n" + body, d);
   EXPECT_TRUE(built2.frames[0]->camera.depth_of_field());
+}
+
+TEST(MotionBlur, EveryPrimitiveKindDeforms) {
+  const char* blocks[] = {
+      "Sphere 1 -1 1 360\nSphere 1.2 -1 1 300",
+      "Cone 1 1 360\nCone 1.5 1 360",
+      "Cylinder 1 -1 1 360\nCylinder 0.8 -1 1 360",
+      "Hyperboloid 1 0 -1 0.5 0.5 1 360\nHyperboloid 1 0 -1 0.8 0.5 1 360",
+      "Paraboloid 1 0 1 360\nParaboloid 1.3 0 1 360",
+      "Disk 0 1 360\nDisk 0.2 1.2 360",
+      "Torus 1 0.3 0 360 360\nTorus 1 0.4 0 360 360",
+      "Polygon \"P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0]\nPolygon \"P\" [-1 -1 0  1.3 -1 0  1 1 0  -1 "
+      "1.2 0]",
+      "GeneralPolygon [4] \"P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0]\nGeneralPolygon [4] \"P\" [-1 -1 "
+      "0  1 -1 0  1 1.4 0  -1 1 0]",
+      "PointsPolygons [3] [0 1 2] \"P\" [0 0 0  1 0 0  0 1 0]\nPointsPolygons [3] [0 1 2] \"P\" [0 "
+      "0 0  1.5 0 0  0 1 0]",
+      "PointsGeneralPolygons [1] [3] [0 1 2] \"P\" [0 0 0  1 0 0  0 1 0]\n"
+      "PointsGeneralPolygons [1] [3] [0 1 2] \"P\" [0 0 0  1 0.5 0  0 1 0]",
+      "Patch \"bilinear\" \"P\" [-1 -1 0  1 -1 0  -1 1 0  1 1 0]\nPatch \"bilinear\" \"P\" [-1 -1 "
+      "0  1 -1 1  -1 1 0  1 1 0]",
+      "PatchMesh \"bicubic\" 4 \"nonperiodic\" 4 \"nonperiodic\" \"P\" [-1 -1 0 -0.3 -1 0 0.3 -1 0 "
+      "1 -1 0 "
+      "-1 -0.3 0 -0.3 -0.3 0 0.3 -0.3 0 1 -0.3 0 -1 0.3 0 -0.3 0.3 0 0.3 0.3 0 1 0.3 0 -1 1 0 -0.3 "
+      "1 0 0.3 1 0 1 1 0]\n"
+      "PatchMesh \"bicubic\" 4 \"nonperiodic\" 4 \"nonperiodic\" \"P\" [-1 -1 0 -0.3 -1 0 0.3 -1 0 "
+      "1 -1 0 "
+      "-1 -0.3 0 -0.3 -0.3 1 0.3 -0.3 1 1 -0.3 0 -1 0.3 0 -0.3 0.3 1 0.3 0.3 1 1 0.3 0 -1 1 0 -0.3 "
+      "1 0 0.3 1 0 1 1 0]",
+  };
+  for (const char* b : blocks) {
+    std::string rib = std::string(
+                          "Format 48 48 1\nProjection \"perspective\" \"fov\" 60\nShutter 0 1\n"
+                          "PixelSamples 2 2\nWorldBegin\nSurface \"constant\"\nTranslate 0 0 4\n"
+                          "MotionBegin [0 1]\n") +
+                      b + "\nMotionEnd\nWorldEnd\n";
+    Diagnostics diag;
+    auto built = test::load_text(rib, diag);
+    ASSERT_TRUE(built.ok()) << b << ": " << built.errors[0];
+    ASSERT_FALSE(built.frames[0]->primitives.empty()) << b;
+    for (const auto& p : built.frames[0]->primitives) EXPECT_TRUE(p.moves()) << b;
+    FrameResult fr = render_frame(*built.frames[0], RenderSettings{});
+    EXPECT_GT(coverage(fr.image), 1.0) << b;
+    for (float v : fr.image.rgba()) ASSERT_TRUE(std::isfinite(v)) << b;
+  }
+}
+
+TEST(MotionBlur, MismatchedTopologyIsAnError) {
+  Diagnostics diag;
+  auto built = test::load_text(
+      "WorldBegin\nMotionBegin [0 1]\nPointsPolygons [3] [0 1 2] \"P\" [0 0 0 1 0 0 0 1 0]\n"
+      "PointsPolygons [3 3] [0 1 2 0 2 3] \"P\" [0 0 0 1 0 0 0 1 0 1 1 0]\nMotionEnd\nWorldEnd\n",
+      diag);
+  ASSERT_FALSE(built.ok());
+  EXPECT_NE(built.errors[0].find("same topology"), std::string::npos) << built.errors[0];
 }
 
 TEST(MotionBlur, MotionFarBeyondTheFrameFailsFastWithTheLimit) {
