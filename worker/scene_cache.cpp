@@ -44,7 +44,8 @@ std::shared_ptr<const JobScenes> SceneCache::get(const std::string& job_id,
   if (!js->built.ok()) {
     *error = js->built.errors.empty() ? "scene error" : js->built.errors[0];
     // Name files as the user knows them: relative to the bundle, not this cache.
-    for (size_t at; (at = error->find(js->root)) != std::string::npos;) error->erase(at, js->root.size());
+    for (size_t at; (at = error->find(js->root)) != std::string::npos;)
+      error->erase(at, js->root.size());
     *scene_error = true;
     return nullptr;
   }

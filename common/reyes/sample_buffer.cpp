@@ -282,6 +282,13 @@ void SampleBuffer::insert_blurred(const Grid& g, const InsertOptions& opt) {
   auto key = [&](size_t k) -> const std::vector<Vec3>& {
     return K > 1 ? g.raster_keys[k] : g.raster;
   };
+  // The time keys around t, and how far t lies between them.
+  auto time_segment = [&](float t, size_t& seg, float& f) {
+    seg = 0;
+    while (seg + 2 < K && t > g.key_times[seg + 1]) ++seg;
+    const float t0 = g.key_times[seg], t1 = g.key_times[seg + 1];
+    f = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0f, 1.0f) : 0.0f;
+  };
   // Where a vertex is at time t (linear between time keys) and through lens point (lu, lv).
   auto vertex_at = [&](int v, size_t seg, float f, float lu, float lv) {
     Vec3 p = moving ? key(seg)[v] + f * (key(seg + 1)[v] - key(seg)[v]) : g.raster[v];
@@ -338,10 +345,9 @@ void SampleBuffer::insert_blurred(const Grid& g, const InsertOptions& opt) {
           sx0 = sy0 = 1e30f;
           sx1 = sy1 = -1e30f;
           auto add_time = [&](float t) {
-            size_t seg = 0;
-            while (seg + 2 < K && t > g.key_times[seg + 1]) ++seg;
-            const float t0 = g.key_times[seg], t1 = g.key_times[seg + 1];
-            const float f = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0f, 1.0f) : 0.0f;
+            size_t seg;
+            float f;
+            time_segment(t, seg, f);
             for (int v : idx) {
               Vec3 p = key(seg)[v] + f * (key(seg + 1)[v] - key(seg)[v]);
               sx0 = std::min(sx0, p.x), sx1 = std::max(sx1, p.x);
@@ -366,12 +372,7 @@ void SampleBuffer::insert_blurred(const Grid& g, const InsertOptions& opt) {
               const size_t si = base + (moving ? by_stratum_[base + m] : m);
               size_t seg = 0;
               float f = 0.0f;
-              if (moving) {
-                const float t = t_[si];
-                while (seg + 2 < K && t > g.key_times[seg + 1]) ++seg;
-                const float t0 = g.key_times[seg], t1 = g.key_times[seg + 1];
-                f = t1 > t0 ? std::clamp((t - t0) / (t1 - t0), 0.0f, 1.0f) : 0.0f;
-              }
+              if (moving) time_segment(t_[si], seg, f);
               const float lu = lens ? lu_[si] : 0.0f, lv = lens ? lv_[si] : 0.0f;
               if (lens) {
                 // Quick reject: where this lens position can move the slice's box.

@@ -85,8 +85,10 @@ TessDecision decide(const Piece& piece, const Box3& b, const Camera& camera, con
       std::max(1e-6, double(piece.prim->attrs->shading_rate) * blur_rate_scale(piece, b, camera));
   const double side = std::sqrt(rate);
   const double m = piece.prim->shape->min_dice();
-  const double nu = std::max({1.0, std::ceil(lu / side), std::ceil(m * (piece.range.u1 - piece.range.u0) - 1e-9)});
-  const double nv = std::max({1.0, std::ceil(lv / side), std::ceil(m * (piece.range.v1 - piece.range.v0) - 1e-9)});
+  const double nu = std::max(
+      {1.0, std::ceil(lu / side), std::ceil(m * (piece.range.u1 - piece.range.u0) - 1e-9)});
+  const double nv = std::max(
+      {1.0, std::ceil(lv / side), std::ceil(m * (piece.range.v1 - piece.range.v0) - 1e-9)});
   const double cap = limits.gridsize;
   if (nu * nv <= cap) {
     d.action = TessAction::Dice;
