@@ -87,15 +87,7 @@ int run_render_command(const RenderCommandOptions& opt) {
                    (unsigned long long)fr.grids_shaded_again,
                    s.used_fragments ? ", A-buffer used" : "");
     }
-    if (fr.stats.eye_culled > 0)
-      diag.warn(label + ": " + std::to_string(fr.stats.eye_culled) +
-                " pieces straddling the eye plane were dropped after \"eyesplits\" splits");
-    if (fr.stats.depth_clamped > 0)
-      diag.warn(label + ": " + std::to_string(fr.stats.depth_clamped) +
-                " pieces reached limit \"splitdepth\" and were diced coarser than ShadingRate");
-    if (fr.stats.fragments_dropped > 0)
-      diag.warn(label + ": " + std::to_string(fr.stats.fragments_dropped) +
-                " fragments beyond limit \"fragments\" per sample were dropped");
+    for (const std::string& w : stats_warnings(*scene, fr.stats)) diag.warn(label + ": " + w);
   }
   return 0;
 }

@@ -10,6 +10,7 @@ PACKAGES=(
   libsqlite3-dev libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc libssl-dev
   libosd-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  clang-14 libclang-rt-14-dev
   python3-numpy python3-matplotlib python3-pil
 )
 

@@ -15,6 +15,7 @@ set(REYES_UNIT_TESTS
   shared_scenes_test
   bundle_test
   motion_dof_test
+  stiff_scenes_test
 )
 include(GoogleTest)
 foreach(t ${REYES_UNIT_TESTS})

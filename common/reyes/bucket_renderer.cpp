@@ -1,5 +1,6 @@
 #include "common/reyes/bucket_renderer.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/reyes/dice.h"
@@ -18,11 +19,32 @@ void BucketStats::add(const BucketStats& o) {
   micropolygons_diced += o.micropolygons_diced;
   micropolygons_sampled += o.micropolygons_sampled;
   sample_hits += o.sample_hits;
-  fragments_dropped += o.fragments_dropped;
+  fragments_culled += o.fragments_culled;
   eye_culled += o.eye_culled;
   depth_clamped += o.depth_clamped;
   grids_shaded_again += o.grids_shaded_again;
   used_fragments = used_fragments || o.used_fragments;
+  first_eye_culled = std::min(first_eye_culled, o.first_eye_culled);
+  first_depth_clamped = std::min(first_depth_clamped, o.first_depth_clamped);
+}
+
+std::vector<std::string> stats_warnings(const Scene& scene, const BucketStats& s) {
+  std::vector<std::string> out;
+  auto where = [&](uint32_t i) {
+    if (i >= scene.primitives.size()) return std::string();
+    const ScenePrimitive& p = scene.primitives[i];
+    return p.loc.str() + ": " + p.shape->kind() + ": ";
+  };
+  if (s.eye_culled > 0)
+    out.push_back(where(s.first_eye_culled) + std::to_string(s.eye_culled) +
+                  " pieces straddling the eye plane were dropped after limit \"eyesplits\" (" +
+                  std::to_string(scene.options.limits.eyesplits) + ") splits");
+  if (s.depth_clamped > 0)
+    out.push_back(where(s.first_depth_clamped) + std::to_string(s.depth_clamped) +
+                  " pieces reached limit \"splitdepth\" (" +
+                  std::to_string(scene.options.limits.max_split_depth) +
+                  ") and were diced coarser than ShadingRate");
+  return out;
 }
 
 namespace {
@@ -84,10 +106,16 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         throw LimitError("bucket abandoned: another bucket of the frame failed");
       Box3 b = piece_bound(piece);
       if (b.empty() || !b.finite()) continue;
-      if (!cam.perspective() || b.lo.z >= cam.near_clip())
+      if (!cam.perspective() || b.lo.z >= cam.near_clip()) {
         if (b.hi.z >= cam.near_clip() && !touches(cam.raster_bound(b), region)) continue;
+      } else if (cam.outside_frustum(b, region)) {
+        continue;  // reaches behind the eye, but off to the side of this bucket's view
+      }
       TessDecision d = decide(piece, b, cam, opt.limits);
-      if (d.eye_culled) ++st.eye_culled;
+      if (d.eye_culled) {
+        ++st.eye_culled;
+        st.first_eye_culled = std::min(st.first_eye_culled, index);
+      }
       if (d.action == TessAction::Cull) continue;
       if (d.action != TessAction::Dice) {
         if (++st.splits > static_cast<uint64_t>(opt.limits.max_bucket_splits))
@@ -98,7 +126,10 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         split_piece(piece, d.action, stack, d.eye_split);
         continue;
       }
-      if (d.depth_clamped) ++st.depth_clamped;
+      if (d.depth_clamped) {
+        ++st.depth_clamped;
+        st.first_depth_clamped = std::min(st.first_depth_clamped, index);
+      }
       std::shared_ptr<const Grid> shaded;
       const GridCache::Key key = GridCache::key_of(index, piece.range);
       if (ctx.grids) shaded = ctx.grids->find(key);
@@ -134,7 +165,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
   samples.resolve();
   st.micropolygons_sampled += samples.stats().micropolygons;
   st.sample_hits += samples.stats().sample_hits;
-  st.fragments_dropped += samples.stats().fragments_dropped;
+  st.fragments_culled += samples.stats().fragments_culled;
   return resolve_tile(samples, bucket, opt.filter);
 }
 

@@ -3,6 +3,8 @@
 // resolve. No I/O and no globals; the same inputs give the same tile on any machine.
 #include <atomic>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "common/core/diagnostics.h"
 #include "common/image/tile.h"
@@ -14,8 +16,11 @@ namespace reyes {
 
 struct BucketStats {
   uint64_t pieces = 0, splits = 0, grids = 0, micropolygons_diced = 0;
-  uint64_t micropolygons_sampled = 0, sample_hits = 0, fragments_dropped = 0;
+  uint64_t micropolygons_sampled = 0, sample_hits = 0, fragments_culled = 0;
   uint64_t eye_culled = 0, depth_clamped = 0;
+  // The lowest primitive index that was eye-culled or depth-clamped (for the warning's
+  // file:line; the lowest, so the same one whatever the bucket order).
+  uint32_t first_eye_culled = UINT32_MAX, first_depth_clamped = UINT32_MAX;
   uint64_t grids_shaded_again = 0;  // shaded here although a neighbour bucket had shaded it
   bool used_fragments = false;
   void add(const BucketStats& o);
@@ -28,6 +33,10 @@ struct BucketContext {
   // Set by the caller to stop early (another bucket of the frame failed); optional.
   const std::atomic<bool>* cancelled = nullptr;
 };
+
+// Warnings for what the pipeline dropped or coarsened, each naming the first primitive's
+// file:line and the limit involved.
+std::vector<std::string> stats_warnings(const Scene& scene, const BucketStats& stats);
 
 Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect& bucket,
                    BucketContext& ctx);

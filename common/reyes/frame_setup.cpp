@@ -24,7 +24,10 @@ FrameSetup::FrameSetup(const Scene& scene) {
       continue;
     }
     if (cam.perspective() && b.lo.z < cam.near_clip()) {
-      everywhere_.push_back(i);
+      if (cam.outside_frustum(b, area_))
+        ++culled_;
+      else
+        everywhere_.push_back(i);
       continue;
     }
     Box3 r = cam.raster_bound(b);

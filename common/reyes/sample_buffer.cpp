@@ -139,17 +139,81 @@ void SampleBuffer::write(size_t i, float z, const Color& C, const Color& O, bool
     }
     return;
   }
-  if (count_[i] >= limits_.max_fragments_per_sample) {
-    ++stats_.fragments_dropped;
+  // Behind the point where this sample is already opaque enough: never visible.
+  if (z >= depth_[i]) {
+    ++stats_.fragments_culled;
     return;
   }
-  if (static_cast<long long>(pool_.size() + 1) * static_cast<long long>(sizeof(Fragment)) >
-      limits_.max_bucket_bytes)
-    throw LimitError("transparent layers need more than limit \"bucketmemory\" (" +
-                     std::to_string(limits_.max_bucket_bytes >> 20) + " MiB) in one bucket");
-  pool_.push_back(Fragment{z, order_++, head_[i], matte, C, O});
-  head_[i] = static_cast<int32_t>(pool_.size() - 1);
+  if (count_[i] >= limits_.max_fragments_per_sample) {
+    compact(i);
+    if (z >= depth_[i]) {
+      ++stats_.fragments_culled;
+      return;
+    }
+    if (count_[i] >= limits_.max_fragments_per_sample)
+      throw LimitError("a sample holds more than limit \"fragments\" (" +
+                       std::to_string(limits_.max_fragments_per_sample) +
+                       ") transparent layers that together stay below \"othreshold\" (" +
+                       std::to_string(limits_.othreshold) +
+                       "); raise Option \"limits\" \"fragments\"");
+  }
+  int32_t slot;
+  if (free_ >= 0) {
+    slot = free_;
+    free_ = pool_[slot].next;
+  } else {
+    if (static_cast<long long>(pool_.size() + 1) * static_cast<long long>(sizeof(Fragment)) >
+        limits_.max_bucket_bytes)
+      throw LimitError("transparent layers need more than limit \"bucketmemory\" (" +
+                       std::to_string(limits_.max_bucket_bytes >> 20) + " MiB) in one bucket");
+    pool_.emplace_back();
+    slot = static_cast<int32_t>(pool_.size() - 1);
+  }
+  pool_[slot] = Fragment{z, order_++, head_[i], matte, C, O};
+  head_[i] = slot;
   ++count_[i];
+  // An opaque fragment hides everything behind it from now on.
+  if (std::min({O.r, O.g, O.b}) >= limits_.othreshold) depth_[i] = z;
+}
+
+void SampleBuffer::sorted_fragments(size_t i, std::vector<int32_t>& list) const {
+  list.clear();
+  for (int32_t f = head_[i]; f >= 0; f = pool_[f].next) list.push_back(f);
+  std::sort(list.begin(), list.end(), [this](int32_t a, int32_t b) {
+    const Fragment &fa = pool_[a], &fb = pool_[b];
+    return fa.z < fb.z || (fa.z == fb.z && fa.order < fb.order);
+  });
+}
+
+void SampleBuffer::compact(size_t i) {
+  // Composites front to back as resolve() does; the fragments behind the one that makes the
+  // sample reach othreshold can never be seen (resolve stops there), so they are freed and
+  // the cull depth moves to it. The result of resolve() is unchanged.
+  std::vector<int32_t>& list = scratch_;
+  sorted_fragments(i, list);
+  Color T(1.0f);
+  size_t keep = list.size();
+  for (size_t k = 0; k < list.size(); ++k) {
+    T *= Color(1.0f) - glm::clamp(pool_[list[k]].O, Color(0.0f), Color(1.0f));
+    if (1.0f - std::max({T.r, T.g, T.b}) >= limits_.othreshold) {
+      keep = k + 1;
+      depth_[i] = pool_[list[k]].z;
+      break;
+    }
+  }
+  if (keep == list.size()) return;
+  for (size_t k = keep; k < list.size(); ++k) {
+    pool_[list[k]].next = free_;
+    free_ = list[k];
+    ++stats_.fragments_culled;
+  }
+  // Relink the kept fragments (front first; resolve sorts again anyway).
+  head_[i] = -1;
+  for (size_t k = keep; k-- > 0;) {
+    pool_[list[k]].next = head_[i];
+    head_[i] = list[k];
+  }
+  count_[i] = static_cast<uint16_t>(keep);
 }
 
 namespace {
@@ -410,19 +474,19 @@ void SampleBuffer::insert_blurred(const Grid& g, const InsertOptions& opt) {
 void SampleBuffer::resolve() {
   if (!use_fragments_) return;
   const float threshold = limits_.othreshold;
-  std::vector<const Fragment*> list;
+  std::vector<int32_t>& list = scratch_;
   for (size_t i = 0; i < head_.size(); ++i) {
-    if (head_[i] < 0) continue;
-    list.clear();
-    for (int32_t f = head_[i]; f >= 0; f = pool_[f].next) list.push_back(&pool_[f]);
-    std::sort(list.begin(), list.end(), [](const Fragment* a, const Fragment* b) {
-      return a->z < b->z || (a->z == b->z && a->order < b->order);
-    });
+    if (head_[i] < 0) {
+      depth_[i] = std::numeric_limits<float>::infinity();
+      continue;
+    }
+    sorted_fragments(i, list);
     Color C(0.0f), A(0.0f), T(1.0f);
-    for (const Fragment* f : list) {
-      Color O = glm::clamp(f->O, Color(0.0f), Color(1.0f));
-      if (!f->matte) {
-        C += T * f->C;
+    for (int32_t fi : list) {
+      const Fragment& f = pool_[fi];
+      Color O = glm::clamp(f.O, Color(0.0f), Color(1.0f));
+      if (!f.matte) {
+        C += T * f.C;
         A += T * O;
       }
       T *= Color(1.0f) - O;
@@ -430,7 +494,7 @@ void SampleBuffer::resolve() {
     }
     color_[i] = C;
     alpha_[i] = A;
-    depth_[i] = list.front()->z;
+    depth_[i] = pool_[list.front()].z;
   }
 }
 

@@ -43,7 +43,7 @@ void sample_lens(const SampleLayout& layout, uint32_t seed, std::vector<float>& 
 struct HiderStats {
   uint64_t micropolygons = 0;
   uint64_t sample_hits = 0;
-  uint64_t fragments_dropped = 0;
+  uint64_t fragments_culled = 0;  // hidden behind opaque layers: never stored or freed
 };
 
 class SampleBuffer {
@@ -84,6 +84,9 @@ class SampleBuffer {
     Color C, O;
   };
   void write(size_t i, float z, const Color& C, const Color& O, bool matte);
+  // Frees the fragments of sample i hidden behind the layers that reach othreshold.
+  void compact(size_t i);
+  void sorted_fragments(size_t i, std::vector<int32_t>& list) const;
 
   SampleLayout layout_;
   bool use_fragments_;
@@ -94,8 +97,11 @@ class SampleBuffer {
   double shutter_open_ = 0, shutter_close_ = 0;
   std::vector<float> depth_;
   std::vector<Color> color_, alpha_;
-  // A-buffer: per-sample singly linked lists in one pool.
+  // A-buffer: per-sample singly linked lists in one pool, freed slots on a free list.
+  // In this mode depth_ is the cull depth: fragments at or behind it cannot be seen.
   std::vector<int32_t> head_;
+  int32_t free_ = -1;
+  std::vector<int32_t> scratch_;
   std::vector<uint16_t> count_;
   std::vector<Fragment> pool_;
   uint32_t order_ = 0;

@@ -1,4 +1,6 @@
 // SceneBuilder: the attribute stack, shaders and lights.
+#include <cmath>
+#include <limits>
 #include "common/rib/scene_builder.h"
 #include "common/rib/scene_builder_state.h"
 #include "common/shading/surface_shader.h"
@@ -28,6 +30,10 @@ void SceneBuilder::AttributeEnd(const RibRequest& req) {
 static reyes::Color color_arg(const RibRequest& req) {
   std::vector<double> n;
   take_numbers(req, 0, 3, n);
+  for (size_t k = 0; k < 3; ++k)
+    if (!(std::abs(n[k]) <= std::numeric_limits<float>::max()))
+      throw SceneError(req.loc, req.name,
+                       "argument " + std::to_string(k + 1) + " is out of range for a colour");
   return reyes::Color(n[0], n[1], n[2]);
 }
 

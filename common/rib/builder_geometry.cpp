@@ -1,4 +1,8 @@
 // SceneBuilder: geometric primitives become shapes in camera space.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "common/geometry/patch_mesh.h"
 #include "common/geometry/polygon_mesh.h"
 #include "common/geometry/primvars.h"
@@ -25,6 +29,29 @@ std::vector<int> int_array(const RibRequest& req, size_t index, const char* what
 
 }  // namespace
 
+// The name of the first part of a shape that holds NaN or Inf (positions after
+// transformation, or a primitive variable), or null when all is finite.
+static const char* nonfinite_part(const Shape& s) {
+  // Positions are evaluated in single precision: beyond its range they are Inf.
+  const Box3 b = s.bound(ParamRange{});
+  constexpr double kMax = std::numeric_limits<float>::max();
+  if (!b.finite() || std::max({-b.lo.x, -b.lo.y, -b.lo.z, b.hi.x, b.hi.y, b.hi.z}) > kMax)
+    return "P";
+  for (const ShapeVar& v : s.vars)
+    for (float x : v.data)
+      if (!std::isfinite(x)) return v.name.c_str();
+  return nullptr;
+}
+
+bool SceneBuilder::drop_if_nonfinite(const Shape& s, const RibRequest& req) {
+  const char* part = nonfinite_part(s);
+  if (!part) return false;
+  diag_.warn_once("nonfinite/" + req.loc.str() + "/" + part,
+                  req.loc.str() + ": " + req.name + ": \"" + part +
+                      "\" holds NaN or Inf (after transformation); the primitive is dropped");
+  return true;
+}
+
 void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes,
                               const RibRequest& req) {
   if (st_->capture) {  // a time sample of a moving primitive: motion_geometry combines them
@@ -35,6 +62,7 @@ void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes,
   bool flip = gs.attrs->orientation_inside != (glm::determinant(gs.ctm) < 0);
   std::shared_ptr<const Attributes> attrs = gs.attrs;
   for (const auto& s : shapes) {
+    if (drop_if_nonfinite(*s, req)) continue;
     s->flip_normal = flip;
     ScenePrimitive p;
     p.shape = s;

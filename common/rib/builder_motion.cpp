@@ -163,6 +163,13 @@ void SceneBuilder::motion_geometry(const std::vector<RibRequest>& reqs,
     if (caps[k].size() != caps[0].size())
       throw SceneError(reqs[k].loc, reqs[k].name,
                        "the time samples of a moving primitive must have the same topology");
+  // A shape with NaN or Inf at any time key is dropped at every key.
+  for (size_t j = caps[0].size(); j-- > 0;) {
+    bool bad = false;
+    for (size_t k = 0; k < n; ++k) bad = drop_if_nonfinite(*caps[k][j], reqs[k]) || bad;
+    if (bad)
+      for (auto& c : caps) c.erase(c.begin() + static_cast<std::ptrdiff_t>(j));
+  }
   const size_t before = st_->primitives.size();
   add_shapes(caps[0], reqs[0]);
   for (size_t j = 0; j < caps[0].size(); ++j) {

@@ -126,6 +126,8 @@ class SceneBuilder : public RibTarget {
   void ReadArchive(const RibRequest&);
 
   void add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes, const RibRequest& req);
+  // Warns (naming file:line and the variable) and returns true for a shape with NaN or Inf.
+  bool drop_if_nonfinite(const Shape& s, const RibRequest& req);
   void emit_frame(const SourceLoc& loc);
 
   std::unique_ptr<State> st_;

@@ -29,6 +29,11 @@ class Camera {
   // eye plane under perspective (lo.z > 0). With depth of field it is grown by the circle
   // of confusion at the box's nearest and farthest depth.
   Box3 raster_bound(const Box3& camera_box) const;
+  // For a box that may reach behind the eye (where raster_bound is not valid): true when
+  // the whole box is outside the viewing frustum of the raster rectangle `r` (it is on the
+  // outer side of one of the frustum's side planes). Pinhole perspective only; false
+  // otherwise (with depth of field, geometry near the eye blurs over the whole image).
+  bool outside_frustum(const Box3& camera_box, const PixelRect& r) const;
 
   // Thin lens: a point at depth z seen through lens position (lu, lv) (unit disk) moves by
   // (coc_x * lu, coc_y * lv) * (1/focaldistance - 1/z) raster pixels.
