@@ -30,6 +30,14 @@ int main(int argc, char** argv) {
   cmd->add_option("--coordinator", render_coord, "render on this farm instead of the embedded one");
   cmd->add_flag("--local", local, "render in this process without the farm layer");
   cmd->add_flag("--stats", render.stats, "print render statistics");
+  int pixel_samples = 0;
+  float shading_rate = 0;
+  cmd->add_option("--pixel-samples", pixel_samples,
+                  "PixelSamples N N over the scene's (with --local)")
+      ->check(CLI::Range(1, 4096));
+  cmd->add_option("--shading-rate", shading_rate,
+                  "ShadingRate of every primitive over the scene's (with --local)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("-q,--quiet", quiet, "no progress bar and no warnings");
 
   reyes::SubmitOptions submit;
@@ -63,11 +71,30 @@ int main(int argc, char** argv) {
   fetch->add_flag("--wait", wait, "wait until the job finishes");
   fetch->add_option("-o,--output", out, "write the first display to FILE");
 
+  std::string cmp_image, cmp_ref;
+  double cmp_epsilon = 0.01;
+  bool cmp_json = false;
+  auto* compare = app.add_subcommand(
+      "compare", "image error against a reference: RMSE, relMSE, PSNR (RGB channels)");
+  compare->add_option("image", cmp_image, "image file")->required();
+  compare->add_option("reference", cmp_ref, "reference image file of the same size")->required();
+  compare->add_option("--epsilon", cmp_epsilon, "relMSE = mean (a-r)^2 / (r^2 + epsilon)")
+      ->check(CLI::PositiveNumber);
+  compare->add_flag("--json", cmp_json, "machine-readable output");
+
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern("%^%l%$: %v");
   if (quiet) spdlog::set_level(spdlog::level::err);
   if (cmd->parsed()) {
     if (bucket > 0) render.bucket_size = bucket;
+    if (pixel_samples > 0) render.overrides.pixel_samples = pixel_samples;
+    if (shading_rate > 0) render.overrides.shading_rate = shading_rate;
+    if (!render.overrides.empty() && !local) {
+      std::fprintf(stderr,
+                   "error: --pixel-samples and --shading-rate need --local (farm jobs render "
+                   "the scene as its RIB says)\n");
+      return 2;
+    }
     render.progress = !quiet;
     if (!render_coord.empty()) {
       reyes::SubmitOptions so;
@@ -85,6 +112,8 @@ int main(int argc, char** argv) {
     submit.progress = !quiet;
     return reyes::run_submit(submit);
   }
+  if (compare->parsed())
+    return reyes::run_compare_command(cmp_image, cmp_ref, cmp_epsilon, cmp_json);
   if (watch->parsed()) return reyes::run_watch(coord, job, true);
   if (status->parsed()) return reyes::run_status(coord, job, json);
   if (cancel->parsed()) return reyes::run_cancel(coord, job);

@@ -2,10 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "cli/progress_bar.h"
+#include "common/image/image_compare.h"
 #include "common/image/image_writer.h"
 #include "common/reyes/frame_renderer.h"
 #include "common/rib/scene_loader.h"
@@ -51,7 +53,13 @@ int run_render_command(const RenderCommandOptions& opt) {
     settings.progress = [&bar](int done, int total) { bar.update(done, total); };
     FrameResult fr;
     try {
-      fr = render_frame(*scene, settings);
+      if (!opt.overrides.empty()) {
+        Scene changed = *scene;
+        apply_overrides(changed, opt.overrides);
+        fr = render_frame(changed, settings);
+      } else {
+        fr = render_frame(*scene, settings);
+      }
     } catch (const std::exception& e) {
       bar.finish();
       std::fprintf(stderr, "error: %s: %s\n", opt.scene.c_str(), e.what());
@@ -90,6 +98,25 @@ int run_render_command(const RenderCommandOptions& opt) {
     for (const std::string& w : stats_warnings(*scene, fr.stats)) diag.warn(label + ": " + w);
   }
   return 0;
+}
+
+int run_compare_command(const std::string& image, const std::string& reference, double epsilon,
+                        bool json) {
+  try {
+    ImageError e = compare_image_files(image, reference, epsilon);
+    if (json) {
+      // JSON has no infinity: identical images give "psnr": null.
+      std::string psnr = std::isfinite(e.psnr) ? std::to_string(e.psnr) : "null";
+      std::printf("{\"rmse\": %.9g, \"relmse\": %.9g, \"psnr\": %s, \"values\": %zu}\n", e.rmse,
+                  e.relmse, psnr.c_str(), e.values);
+    } else
+      std::printf("RMSE %.6g  relMSE %.6g  PSNR %.2f dB  (%zu values)\n", e.rmse, e.relmse, e.psnr,
+                  e.values);
+    return 0;
+  } catch (const std::exception& ex) {
+    std::fprintf(stderr, "error: %s\n", ex.what());
+    return 1;
+  }
 }
 
 }  // namespace reyes

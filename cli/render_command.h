@@ -3,6 +3,8 @@
 #include <optional>
 #include <string>
 
+#include "common/scene/overrides.h"
+
 namespace reyes {
 
 struct RenderCommandOptions {
@@ -12,10 +14,15 @@ struct RenderCommandOptions {
   std::optional<int> bucket_size;
   bool stats = false;
   bool progress = true;
+  SceneOverrides overrides;
 };
 
 // Returns the process exit code: 0 on success, 1 on a scene or output error.
 int run_render_command(const RenderCommandOptions& opt);
+
+// `reyes compare IMAGE REFERENCE`: prints RMSE, relMSE and PSNR; 0, or 1 on a read error.
+int run_compare_command(const std::string& image, const std::string& reference, double epsilon,
+                        bool json);
 
 // The file a display of frame `frame` goes to, given -o and the number of frames.
 std::string output_path(const std::string& display_name, const std::string& override_path,

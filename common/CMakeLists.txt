@@ -15,6 +15,7 @@ add_library(reyes_core STATIC
   rib/builder_motion.cpp
   rib/scene_loader.cpp
   scene/camera.cpp
+  scene/overrides.cpp
   geometry/shape.cpp
   geometry/quadric.cpp
   geometry/bilinear_patch.cpp
@@ -38,6 +39,7 @@ add_library(reyes_core STATIC
   reyes/frame_renderer.cpp
   image/tile.cpp
   image/image_writer.cpp
+  image/image_compare.cpp
   image/tile_codec.cpp
   bundle/manifest.cpp
   bundle/blob_store.cpp

@@ -16,6 +16,7 @@ set(REYES_UNIT_TESTS
   bundle_test
   motion_dof_test
   stiff_scenes_test
+  image_compare_test
 )
 include(GoogleTest)
 foreach(t ${REYES_UNIT_TESTS})
@@ -38,3 +39,11 @@ add_test(NAME farm_processes
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.py
                  $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(farm_processes PROPERTIES TIMEOUT 1500)
+
+# The error-against-time tool (bench/error_vs_time.py) in its quick mode. It plots with
+# Debian's matplotlib, so it runs under the system Python.
+find_program(REYES_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME accuracy_tool
+         COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_tool_test.py
+                 $<TARGET_FILE:reyes> ${PROJECT_SOURCE_DIR})
+set_tests_properties(accuracy_tool PROPERTIES TIMEOUT 900)

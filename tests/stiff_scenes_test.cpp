@@ -45,7 +45,7 @@ struct Check {
 };
 
 struct Expectation {
-  std::string outcome = "render";  // render | error | render-error
+  std::string outcome = "render";        // render | error | render-error
   std::vector<std::string> error_texts;  // each must be in the error
   std::vector<std::string> warnings;
   bool quiet = false;
@@ -220,8 +220,8 @@ TEST_P(StiffScene, MeetsItsExpectation) {
     SCOPED_TRACE("check " + c.kind);
     run_check(c, fr.image);
   }
-  std::printf("%s: %.3f s, %llu micropolygons, peak RSS %ld MiB\n", GetParam().c_str(),
-              fr.seconds, (unsigned long long)fr.stats.micropolygons_diced, peak_rss_mib());
+  std::printf("%s: %.3f s, %llu micropolygons, peak RSS %ld MiB\n", GetParam().c_str(), fr.seconds,
+              (unsigned long long)fr.stats.micropolygons_diced, peak_rss_mib());
   EXPECT_LT(peak_rss_mib(), kMemoryBoundMiB);
 }
 

@@ -1,6 +1,7 @@
 // SceneBuilder: the attribute stack, shaders and lights.
 #include <cmath>
 #include <limits>
+
 #include "common/rib/scene_builder.h"
 #include "common/rib/scene_builder_state.h"
 #include "common/shading/surface_shader.h"

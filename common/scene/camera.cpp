@@ -58,8 +58,8 @@ bool Camera::outside_frustum(const Box3& cb, const PixelRect& r) const {
   // For z > 0, raster x in [x0, x1] is ax x + (bx - x0) z >= 0 and (x1 - bx) z - ax x >= 0;
   // the same for y. Each is a plane through the eye: a box with all eight corners on the
   // outer side of one of them holds no visible point.
-  const double planes[4][2] = {{ax_, bx_ - r.x0}, {-ax_, r.x1 - bx_},
-                               {ay_, by_ - r.y0}, {-ay_, r.y1 - by_}};
+  const double planes[4][2] = {
+      {ax_, bx_ - r.x0}, {-ax_, r.x1 - bx_}, {ay_, by_ - r.y0}, {-ay_, r.y1 - by_}};
   for (int k = 0; k < 4; ++k) {
     bool all_out = true;
     for (int i = 0; i < 8 && all_out; ++i) {

@@ -39,9 +39,9 @@ struct Limits {
   int max_split_depth = 48;          // "splitdepth"
   long long max_image_pixels = 16384LL * 16384LL;  // "imagepixels"
   int max_pixel_samples = 64;                      // "pixelsamples": per axis
-  float othreshold = 0.996f;            // "othreshold": stop compositing once this opaque
-  int max_fragments_per_sample = 1024;  // "fragments": layers kept per sample (after culling)
-  int max_archive_depth = 64;           // "archivedepth"
+  float othreshold = 0.996f;                 // "othreshold": stop compositing once this opaque
+  int max_fragments_per_sample = 1024;       // "fragments": layers kept per sample (after culling)
+  int max_archive_depth = 64;                // "archivedepth"
   long long max_bucket_bytes = 512LL << 20;  // "bucketmemory"
   long long max_rib_bytes = 1LL << 30;       // "ribbytes"
   long long max_bucket_splits = 100000;      // "bucketsplits": splits one bucket may make
