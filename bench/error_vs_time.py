@@ -8,8 +8,10 @@ epsilon 0.01, PSNR; `reyes compare`); writes results.csv, results.md and two plo
 (error_vs_time.png, convergence.png) into the folder it names at the end.
 
 The convergence slope is the least-squares slope of log RMSE against log samples per pixel
-at the reference's shading rate (so only sampling error is left); stratified sampling gives
-about -0.75 where edges dominate (error ~ N^-3/4) and up to -1 for smooth integrands.
+at the reference's shading rate (so only sampling error is left). Stratified (jittered)
+sampling of an integrand with edges in d dimensions has variance ~ N^-(1 + 1/d), so RMSE
+~ N^-(1/2 + 1/(2d)): -0.75 for pixel area alone (d = 2), -0.67 with motion blur (time,
+d = 3), -0.625 with depth of field (lens, d = 4); smooth integrands converge faster.
 
   bench/error_vs_time.py [--reyes build/bin/reyes] [--out DIR] [--quick]
 """
@@ -25,7 +27,14 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-THEORY_SLOPE = -0.75  # stratified sampling, error dominated by edges
+THEORY_SLOPE = -0.75  # stratified sampling over the pixel area, error dominated by edges
+
+
+def theory_slope(scene):
+    """RMSE slope of stratified sampling at edges in the scene's sample dimensions."""
+    text = scene.read_text(errors="replace")
+    d = 2 + ("MotionBegin" in text) + 2 * ("DepthOfField" in text)
+    return -(0.5 + 1.0 / (2 * d)), d
 
 FULL = {"ref_samples": 32, "ref_rate": 0.25, "samples": [1, 2, 3, 4, 6, 8],
         "rates": [4.0, 1.0, 0.25], "repeat": 3}
@@ -167,8 +176,10 @@ def main():
           f"{cfg['ref_rate']:g}. Render time: best of {cfg['repeat']}, {args.threads} thread(s), "
           "as `reyes render --stats` reports it (parse and image write excluded).", "",
           "## Convergence (RMSE against samples per pixel, at the reference shading rate)", "",
-          "| scene | measured slope | stratified theory (edges) |", "| --- | --- | --- |"]
-    md += [f"| {s} | {slopes[s]:.2f} | {THEORY_SLOPE:.2f} |" for s in scenes]
+          "| scene | sample dimensions | measured slope | stratified theory at edges |",
+          "| --- | --- | --- | --- |"]
+    theory = {s.stem: theory_slope(s) for s in scene_files}
+    md += [f"| {s} | {theory[s][1]} | {slopes[s]:.2f} | {theory[s][0]:.3f} |" for s in scenes]
     md += ["", "## All runs", "",
            "| scene | PixelSamples | spp | ShadingRate | render s | RMSE | relMSE | PSNR dB |",
            "| --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -180,7 +191,8 @@ def main():
     if not args.no_plot:
         plot(rows, scenes, out_dir, cfg)
     for s in scenes:
-        print(f"{s}: convergence slope {slopes[s]:.2f} (stratified theory {THEORY_SLOPE})")
+        print(f"{s}: convergence slope {slopes[s]:.2f} (stratified theory at edges "
+              f"{theory[s][0]:.3f}, {theory[s][1]} dimensions)")
     print(f"results in {out_dir}")
 
 

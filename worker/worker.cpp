@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "common/core/sha256.h"
+#include "common/core/tsan.h"
 #include "common/image/tile_codec.h"
 #include "common/reyes/bucket_renderer.h"
 #include "common/reyes/grid_cache.h"
@@ -317,7 +318,9 @@ int Worker::run() {
         work->remaining = lease.buckets_size();
         for (int i = 0; i < lease.buckets_size(); ++i) {
           ++inflight;
+          tsan_release(work.get());  // TBB's hand-off of the task is invisible to TSan
           arena.enqueue([this, &im, &inflight, work, wid, i, fail_lease] {
+            tsan_acquire(work.get());
             const v1::Lease& l = work->lease;
             bool skip;
             {

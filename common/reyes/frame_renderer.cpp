@@ -10,6 +10,8 @@
 #include <memory>
 #include <mutex>
 
+#include "common/core/tsan.h"
+
 namespace reyes {
 
 std::vector<PixelRect> make_buckets(const PixelRect& image, int bw, int bh) {
@@ -37,8 +39,11 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
   std::atomic<bool> failed{false};
   int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
   tbb::task_arena arena(threads);
+  // The hand-off to and from TBB's threads, told to ThreadSanitizer (TBB's is in its .so).
+  tsan_release(&buckets);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, buckets.size(), 1), [&](const auto& r) {
+      tsan_acquire(&buckets);
       for (size_t i = r.begin(); i != r.end(); ++i) {
         {
           std::lock_guard lock(mu);
@@ -60,8 +65,10 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
           failed = true;
         }
       }
+      tsan_release(&result);
     });
   });
+  tsan_acquire(&result);
   if (failure) std::rethrow_exception(failure);
   if (cache) result.grids_shaded_again = cache->shaded_again();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -134,10 +134,22 @@ void SceneBuilder::GeneralPolygon(const RibRequest& req) {
   PolygonMeshTopology topo;
   topo.nverts = int_array(req, 0, "nvertices");
   topo.nloops = {static_cast<int>(topo.nverts.size())};
-  int total = 0;
-  for (int v : topo.nverts) total += v;
-  for (int i = 0; i < total; ++i) topo.verts.push_back(i);
   ParamList p = ParamList::parse(req, 1, st_->decls);
+  // The loops index P in order: their counts must add up to the points given.
+  const Param* P = p.find("P");
+  if (!P) P = p.find("Pw");
+  if (!P) throw SceneError(req.loc, req.name, "no \"P\" given");
+  const long long points = static_cast<long long>(P->nums.size() / (P->name == "Pw" ? 4 : 3));
+  long long total = 0;
+  for (int v : topo.nverts) {
+    if (v < 0) throw SceneError(req.loc, req.name, "a loop has a negative vertex count");
+    total += v;
+  }
+  if (total != points)
+    throw SceneError(req.loc, req.name,
+                     "loop vertex counts add up to " + std::to_string(total) + " but \"" + P->name +
+                         "\" holds " + std::to_string(points) + " points");
+  for (long long i = 0; i < total; ++i) topo.verts.push_back(static_cast<int>(i));
   add_shapes(build_polygon_mesh(topo, p, st_->top().ctm, false, req.loc, req.name), req);
 }
 

@@ -37,6 +37,7 @@ void SceneBuilder::Format(const RibRequest& req) {
                          std::to_string(st_->options.limits.max_image_pixels) + ")");
   st_->options.xres = static_cast<int>(n[0]);
   st_->options.yres = static_cast<int>(n[1]);
+  // RISpec: a pixel aspect ratio of 0 or less means "the display's own", which is square.
   st_->options.pixel_aspect = n[2] > 0 ? static_cast<float>(n[2]) : 1.0f;
 }
 

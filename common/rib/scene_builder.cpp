@@ -1,7 +1,5 @@
 #include "common/rib/scene_builder.h"
 
-#include <spdlog/spdlog.h>
-
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -180,8 +178,8 @@ const std::map<std::string, SceneBuilder::Handler>& SceneBuilder::handlers() {
 void SceneBuilder::record_error(const std::string& message) {
   switch (st_->policy) {
     case ErrorPolicy::Abort:
+      // Returned to the caller (BuildResult::errors), which reports them.
       if (st_->errors.size() < 20) st_->errors.push_back(message);
-      spdlog::error("{}", message);
       break;
     case ErrorPolicy::Print:
       diag_.warn(message);

@@ -36,6 +36,18 @@ def spawn(args, log):
     return p
 
 
+SANITIZER_MARKS = ("WARNING: ThreadSanitizer", "ERROR: AddressSanitizer", "runtime error:",
+                   "ERROR: LeakSanitizer")
+
+
+def check_sanitizers(text, what):
+    """Fails on a sanitizer report (in sanitizer builds the farm's processes print them)."""
+    for mark in SANITIZER_MARKS:
+        i = text.find(mark)
+        if i >= 0:
+            raise AssertionError(f"{what}: sanitizer report:\n{text[max(0, i - 200):i + 3000]}")
+
+
 def stop_all():
     for p in procs:
         if p.poll() is None:
@@ -79,6 +91,7 @@ class Farm:
     def reyes(self, *args, check=True, timeout=300, cwd=None):
         r = subprocess.run([os.path.join(BIN, "reyes"), *args, "--coordinator", self.addr], capture_output=True,
                            text=True, timeout=timeout, cwd=cwd or self.root)
+        check_sanitizers(r.stderr, f"reyes {' '.join(args)}")
         if check and r.returncode != 0:
             raise AssertionError(f"reyes {' '.join(args)} failed ({r.returncode}): {r.stderr}")
         return r
@@ -252,6 +265,11 @@ def main():
             t0 = time.time()
             try:
                 fn(root, ref)
+                stop_all()  # flush the processes' logs, then look for sanitizer reports
+                for log in sorted(os.listdir(root)):
+                    if log.endswith(".log"):
+                        check_sanitizers(open(os.path.join(root, log), errors="replace").read(),
+                                         log)
                 passed += 1
                 print(f"ok: {name} ({time.time() - t0:.1f}s)", flush=True)
             except Exception as e:  # report, clean up, go on
