@@ -127,8 +127,17 @@ def main():
     ap.add_argument("--threads", type=int, default=1, help="render threads (1: least noise)")
     ap.add_argument("--quick", action="store_true", help="a small sweep (for tests)")
     ap.add_argument("--no-plot", action="store_true")
+    ap.add_argument("--report", metavar="DIR",
+                    help="only rewrite results.md and the plots from DIR/results.csv")
     args = ap.parse_args()
     cfg = QUICK if args.quick else FULL
+    if args.report:
+        d = Path(args.report)
+        rows = read_rows(d / "results.csv")
+        names = sorted({r["scene"] for r in rows})
+        files = [Path(args.scenes) / f"{n}.rib" for n in names]
+        report(rows, files, d, cfg, d.name, args.threads, not args.no_plot)
+        return
     if cfg["ref_rate"] not in cfg["rates"]:
         sys.exit("error_vs_time: the reference shading rate must be one of the swept rates")
     stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
@@ -165,7 +174,22 @@ def main():
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
         w.writerows(rows)
+    report(rows, scene_files, out_dir, cfg, stamp, args.threads, not args.no_plot)
 
+
+def read_rows(csv_path):
+    rows = []
+    for r in csv.DictReader(open(csv_path)):
+        for k in ("pixel_samples", "spp"):
+            r[k] = int(r[k])
+        for k in ("shading_rate", "render_s", "wall_s", "rmse", "relmse", "psnr"):
+            r[k] = float(r[k])
+        rows.append(r)
+    return rows
+
+
+def report(rows, scene_files, out_dir, cfg, stamp, threads, plots):
+    """Writes results.md, slopes.json and the plots from the measured rows."""
     scenes = [s.stem for s in scene_files]
     slopes = {}
     for s in scenes:
@@ -173,7 +197,7 @@ def main():
         slopes[s] = slope([r["spp"] for r in pts], [r["rmse"] for r in pts])
     md = [f"# Error against run time ({stamp})", "",
           f"Reference: {cfg['ref_samples']}x{cfg['ref_samples']} pixel samples at ShadingRate "
-          f"{cfg['ref_rate']:g}. Render time: best of {cfg['repeat']}, {args.threads} thread(s), "
+          f"{cfg['ref_rate']:g}. Render time: best of {cfg['repeat']}, {threads} thread(s), "
           "as `reyes render --stats` reports it (parse and image write excluded).", "",
           "## Convergence (RMSE against samples per pixel, at the reference shading rate)", "",
           "| scene | sample dimensions | measured slope | stratified theory at edges |",
@@ -188,7 +212,7 @@ def main():
            for r in rows]
     (out_dir / "results.md").write_text("\n".join(md) + "\n")
     (out_dir / "slopes.json").write_text(json.dumps(slopes, indent=1) + "\n")
-    if not args.no_plot:
+    if plots:
         plot(rows, scenes, out_dir, cfg)
     for s in scenes:
         print(f"{s}: convergence slope {slopes[s]:.2f} (stratified theory at edges "
