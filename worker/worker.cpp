@@ -92,7 +92,7 @@ struct Worker::Impl {
   std::mutex mu;
   std::string worker_id;
   std::set<std::string> active_leases, cancelled_leases;
-  int heartbeat_ms = 1000;
+  int heartbeat_ms = 1000;  // guarded by mu
   // Grids shared between the buckets of a frame this worker renders.
   std::string cache_frame;
   std::shared_ptr<GridCache> grids;
@@ -146,10 +146,12 @@ int Worker::run() {
     while (!hb_stop) {
       std::vector<std::string> ids;
       std::string wid;
+      int period_ms;
       {
         std::lock_guard lock(im.mu);
         ids.assign(im.active_leases.begin(), im.active_leases.end());
         wid = im.worker_id;
+        period_ms = im.heartbeat_ms;  // set by the main thread on (re-)registration
       }
       if (!wid.empty()) {
         v1::HeartbeatRequest req;
@@ -164,7 +166,7 @@ int Worker::run() {
           if (resp.unknown_worker() && im.worker_id == wid) im.worker_id.clear();
         }
       }
-      for (int i = 0; i < im.heartbeat_ms / 50 && !hb_stop; ++i)
+      for (int i = 0; i < period_ms / 50 && !hb_stop; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   });
