@@ -61,6 +61,7 @@ find_package(gRPC CONFIG REQUIRED)
 
 add_subdirectory(proto)
 add_subdirectory(common)
+add_subdirectory(common/net)
 add_subdirectory(coordinator)
 add_subdirectory(worker)
 add_subdirectory(cli)

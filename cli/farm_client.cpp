@@ -60,7 +60,9 @@ std::chrono::system_clock::time_point in_seconds(double s) {
 
 std::string describe(const grpc::Status& st) {
   if (st.error_code() == grpc::StatusCode::UNAVAILABLE)
-    return "coordinator unavailable: " + st.error_message();
+    return "coordinator unavailable: " + st.error_message() +
+           " (is it running? if it serves TLS, pass --tls-ca; under mutual TLS also "
+           "--tls-cert and --tls-key)";
   return st.error_message();
 }
 
@@ -71,13 +73,13 @@ struct FarmClient::Impl {
   std::unique_ptr<v1::Farm::Stub> stub;
 };
 
-FarmClient::FarmClient(const std::string& address) : impl_(std::make_unique<Impl>()) {
+FarmClient::FarmClient(const FarmEndpoint& endpoint) : impl_(std::make_unique<Impl>()) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(64 << 20);
   args.SetMaxSendMessageSize(64 << 20);
   args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
-  impl_->channel = grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  impl_->channel = make_client_channel(endpoint.address, endpoint.transport, args);
   impl_->stub = v1::Farm::NewStub(impl_->channel);
 }
 

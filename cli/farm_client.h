@@ -1,12 +1,21 @@
 #pragma once
 // The client side of the farm API: pack and upload a scene bundle, submit, watch (with
-// reconnection), list, cancel and fetch outputs. gRPC types stay in the .cpp.
+// reconnection), list, cancel and fetch outputs. gRPC types stay in the .cpp
+// (but for the transport settings).
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "common/net/transport.h"
+
 namespace reyes {
+
+// A coordinator's address and how to reach it (TLS, bearer token).
+struct FarmEndpoint {
+  std::string address;
+  ClientTransport transport;
+};
 
 struct FrameView {
   int frame = 0, done = 0, total = 0;
@@ -25,7 +34,7 @@ struct JobView {
 
 class FarmClient {
  public:
-  explicit FarmClient(const std::string& address);
+  explicit FarmClient(const FarmEndpoint& endpoint);
   ~FarmClient();
 
   // Packs `scene`, uploads the blobs the coordinator lacks, submits. Returns the job id.

@@ -116,7 +116,7 @@ int run_submit(const SubmitOptions& opt) {
   return fetch_outputs(client, done, opt.output);
 }
 
-int run_watch(const std::string& coordinator, const std::string& job, bool progress) {
+int run_watch(const FarmEndpoint& coordinator, const std::string& job, bool progress) {
   FarmClient client(coordinator);
   JobView done;
   int rc = wait_and_report(client, job, progress, &done);
@@ -152,7 +152,7 @@ static void print_json(const JobView& j) {
   std::printf("]}");
 }
 
-int run_status(const std::string& coordinator, const std::string& job, bool json) {
+int run_status(const FarmEndpoint& coordinator, const std::string& job, bool json) {
   FarmClient client(coordinator);
   std::vector<JobView> jobs;
   std::string err;
@@ -187,7 +187,7 @@ int run_status(const std::string& coordinator, const std::string& job, bool json
   return 0;
 }
 
-int run_cancel(const std::string& coordinator, const std::string& job) {
+int run_cancel(const FarmEndpoint& coordinator, const std::string& job) {
   FarmClient client(coordinator);
   std::string state, err;
   if (!client.cancel(job, &state, &err)) return std::fprintf(stderr, "error: %s\n", err.c_str()), 1;
@@ -195,7 +195,7 @@ int run_cancel(const std::string& coordinator, const std::string& job) {
   return 0;
 }
 
-int run_fetch(const std::string& coordinator, const std::string& job, bool wait,
+int run_fetch(const FarmEndpoint& coordinator, const std::string& job, bool wait,
               const std::string& output, bool progress) {
   FarmClient client(coordinator);
   JobView v;
@@ -244,12 +244,12 @@ int run_embedded_render(const RenderCommandOptions& opt) {
       std::thread worker_thread([&] { worker.run(); });
       SubmitOptions so;
       so.scene = opt.scene;
-      so.coordinator = addr;
+      so.coordinator.address = addr;
       so.output = opt.output;
       so.wait = true;
       so.bucket_size = opt.bucket_size.value_or(0);
       so.progress = opt.progress;
-      FarmClient client(addr);
+      FarmClient client(FarmEndpoint{addr, {}});
       std::string job_id;
       if (!client.submit(opt.scene, 0, so.bucket_size, opt.output, &job_id, &err)) {
         std::fprintf(stderr, "error: %s\n", err.c_str());

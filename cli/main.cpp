@@ -2,7 +2,9 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "cli/farm_commands.h"
 #include "cli/render_command.h"
@@ -14,6 +16,18 @@ int main(int argc, char** argv) {
   const char* env = std::getenv("REYES_COORDINATOR");
   std::string default_coord = env ? env : "127.0.0.1:7070";
   bool quiet = false;
+  // How to reach a coordinator: before or after the subcommand (fallthrough).
+  app.fallthrough();
+  std::string token_file;
+  reyes::ClientTransport transport;
+  app.add_option("--token-file", token_file,
+                 "bearer token for the coordinator (first line; default $REYES_TOKEN)");
+  const char* ca_env = std::getenv("REYES_TLS_CA");
+  if (ca_env) transport.tls_ca_file = ca_env;
+  app.add_option("--tls-ca", transport.tls_ca_file,
+                 "PEM CA of the coordinator's certificate: connect with TLS (env REYES_TLS_CA)");
+  app.add_option("--tls-cert", transport.tls_cert_file, "client PEM certificate (mutual TLS)");
+  app.add_option("--tls-key", transport.tls_key_file, "its PEM private key");
 
   reyes::RenderCommandOptions render;
   int bucket = 0;
@@ -41,10 +55,10 @@ int main(int argc, char** argv) {
   cmd->add_flag("-q,--quiet", quiet, "no progress bar and no warnings");
 
   reyes::SubmitOptions submit;
-  submit.coordinator = default_coord;
+  submit.coordinator.address = default_coord;
   auto* sub = app.add_subcommand("submit", "submit a scene to a coordinator");
   sub->add_option("scene", submit.scene, "RIB file")->required();
-  sub->add_option("--coordinator", submit.coordinator,
+  sub->add_option("--coordinator", submit.coordinator.address,
                   "coordinator address (env REYES_COORDINATOR)");
   sub->add_flag("--wait", submit.wait, "wait for the job, show progress and fetch its images");
   sub->add_option("-o,--output", submit.output, "with --wait: write the first display to FILE");
@@ -83,6 +97,16 @@ int main(int argc, char** argv) {
   compare->add_flag("--json", cmp_json, "machine-readable output");
 
   CLI11_PARSE(app, argc, argv);
+  try {
+    transport.token = reyes::client_token(token_file);
+    if (transport.tls_cert_file.empty() != transport.tls_key_file.empty())
+      throw std::runtime_error("--tls-cert and --tls-key go together");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  submit.coordinator.transport = transport;
+  const reyes::FarmEndpoint endpoint{coord, transport};
   spdlog::set_pattern("%^%l%$: %v");
   if (quiet) spdlog::set_level(spdlog::level::err);
   if (cmd->parsed()) {
@@ -99,7 +123,7 @@ int main(int argc, char** argv) {
     if (!render_coord.empty()) {
       reyes::SubmitOptions so;
       so.scene = render.scene;
-      so.coordinator = render_coord;
+      so.coordinator = {render_coord, transport};
       so.output = render.output;
       so.wait = true;
       so.bucket_size = bucket;
@@ -114,9 +138,9 @@ int main(int argc, char** argv) {
   }
   if (compare->parsed())
     return reyes::run_compare_command(cmp_image, cmp_ref, cmp_epsilon, cmp_json);
-  if (watch->parsed()) return reyes::run_watch(coord, job, true);
-  if (status->parsed()) return reyes::run_status(coord, job, json);
-  if (cancel->parsed()) return reyes::run_cancel(coord, job);
-  if (fetch->parsed()) return reyes::run_fetch(coord, job, wait, out, true);
+  if (watch->parsed()) return reyes::run_watch(endpoint, job, true);
+  if (status->parsed()) return reyes::run_status(endpoint, job, json);
+  if (cancel->parsed()) return reyes::run_cancel(endpoint, job);
+  if (fetch->parsed()) return reyes::run_fetch(endpoint, job, wait, out, true);
   return 2;
 }

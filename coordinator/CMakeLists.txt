@@ -5,7 +5,7 @@ add_library(reyes_coordinator_lib STATIC
   frame_writer.cpp
   coordinator_service.cpp
   coordinator.cpp)
-target_link_libraries(reyes_coordinator_lib PUBLIC reyes_core reyes_proto SQLite::SQLite3)
+target_link_libraries(reyes_coordinator_lib PUBLIC reyes_core reyes_proto reyes_net SQLite::SQLite3)
 
 add_executable(reyes-coordinator main.cpp)
 target_link_libraries(reyes-coordinator PRIVATE reyes_coordinator_lib CLI11::CLI11)

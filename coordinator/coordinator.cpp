@@ -53,7 +53,14 @@ bool Coordinator::start(std::string* error) {
   farm_ = std::make_unique<FarmServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &stopping_);
   workers_ = std::make_unique<WorkersServiceImpl>(manager_.get(), blobs_.get(), &cfg_);
   grpc::ServerBuilder builder;
-  builder.AddListeningPort(cfg_.listen, grpc::InsecureServerCredentials(), &port_);
+  std::shared_ptr<grpc::ServerCredentials> creds;
+  try {
+    creds = make_server_credentials(cfg_.transport);
+  } catch (const std::exception& e) {
+    *error = std::string("TLS: ") + e.what();
+    return false;
+  }
+  builder.AddListeningPort(cfg_.listen, creds, &port_);
   builder.SetMaxReceiveMessageSize(cfg_.max_message_bytes);
   builder.SetMaxSendMessageSize(cfg_.max_message_bytes);
   builder.RegisterService(farm_.get());
@@ -64,7 +71,11 @@ bool Coordinator::start(std::string* error) {
     return false;
   }
   background_ = std::thread([this] { background_loop(); });
-  spdlog::info("coordinator listening on port {} with data in {}", port_, cfg_.data_dir.string());
+  spdlog::info("coordinator listening on port {} ({}{}, {}) with data in {}", port_,
+               cfg_.transport.tls() ? "TLS" : "plaintext",
+               cfg_.transport.tls_client_ca_file.empty() ? "" : ", client certificates required",
+               cfg_.client_tokens.enabled() ? "bearer tokens required" : "no tokens",
+               cfg_.data_dir.string());
   return true;
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "common/net/transport.h"
 #include "coordinator/job_manager.h"
 
 namespace grpc {
@@ -32,6 +33,10 @@ struct CoordinatorConfig {
   // Tiles (temp file + rename) and the database (SQLite WAL) always survive a killed
   // coordinator. fsync = true also survives a machine crash, at one fsync per tile.
   bool fsync = false;
+  // TLS for every connection, and bearer tokens: client_tokens for the Farm service
+  // (submit, watch, status, cancel, fetch), worker_tokens for the Workers service.
+  ServerTransport transport;
+  TokenGate client_tokens, worker_tokens;
 };
 
 class Coordinator {

@@ -94,9 +94,10 @@ void to_proto(const JobRec& j, int workers_busy, double now, v1::JobStatus* out)
 
 // ---- Farm ------------------------------------------------------------------------------
 
-Status FarmServiceImpl::FindMissingBlobs(grpc::ServerContext*,
+Status FarmServiceImpl::FindMissingBlobs(grpc::ServerContext* ctx,
                                          const v1::FindMissingBlobsRequest* req,
                                          v1::FindMissingBlobsResponse* resp) {
+  if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
   if (req->digests_size() > 1000000)
     return Status(StatusCode::RESOURCE_EXHAUSTED, "too many digests");
   for (const auto& d : req->digests())
@@ -104,8 +105,10 @@ Status FarmServiceImpl::FindMissingBlobs(grpc::ServerContext*,
   return Status::OK;
 }
 
-Status FarmServiceImpl::PutBlobs(grpc::ServerContext*, grpc::ServerReader<v1::BlobChunk>* reader,
+Status FarmServiceImpl::PutBlobs(grpc::ServerContext* ctx,
+                                 grpc::ServerReader<v1::BlobChunk>* reader,
                                  v1::PutBlobsResponse* resp) {
+  if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
   v1::BlobChunk chunk;
   std::string digest, data;
   int stored = 0;
@@ -132,8 +135,9 @@ Status FarmServiceImpl::PutBlobs(grpc::ServerContext*, grpc::ServerReader<v1::Bl
   return Status::OK;
 }
 
-Status FarmServiceImpl::SubmitJob(grpc::ServerContext*, const v1::SubmitJobRequest* req,
+Status FarmServiceImpl::SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobRequest* req,
                                   v1::SubmitJobResponse* resp) {
+  if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
   Manifest m = from_proto(req->manifest());
   std::string bad = validate_manifest(m, cfg_->max_bundle_bytes, cfg_->max_bundle_files);
   if (!bad.empty()) return Status(StatusCode::INVALID_ARGUMENT, bad);
@@ -159,6 +163,7 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext*, const v1::SubmitJobReque
 
 Status FarmServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
                                  grpc::ServerWriter<v1::JobStatus>* writer) {
+  if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
   unsigned long long seen = ~0ULL;
   auto last_sent = std::chrono::steady_clock::now();
   // Bounded: ends when the job finishes, the client goes away or the server stops.
@@ -183,31 +188,35 @@ Status FarmServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobReq
   return Status(StatusCode::UNAVAILABLE, "coordinator is shutting down");
 }
 
-Status FarmServiceImpl::ListJobs(grpc::ServerContext*, const v1::ListJobsRequest*,
+Status FarmServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest*,
                                  v1::ListJobsResponse* resp) {
+  if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
   for (const auto& j : jobs_->jobs())
     to_proto(j, jobs_->workers_busy(j.id), wall_now(), resp->add_jobs());
   return Status::OK;
 }
 
-Status FarmServiceImpl::GetJob(grpc::ServerContext*, const v1::GetJobRequest* req,
+Status FarmServiceImpl::GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest* req,
                                v1::JobStatus* resp) {
+  if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
   if (!jobs_->with_job(req->job_id(),
                        [&](const JobRec& j, int busy) { to_proto(j, busy, wall_now(), resp); }))
     return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
   return Status::OK;
 }
 
-Status FarmServiceImpl::CancelJob(grpc::ServerContext*, const v1::CancelJobRequest* req,
+Status FarmServiceImpl::CancelJob(grpc::ServerContext* ctx, const v1::CancelJobRequest* req,
                                   v1::CancelJobResponse* resp) {
+  if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
   if (!jobs_->cancel(req->job_id()))
     return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
   resp->set_state(to_proto(jobs_->job(req->job_id())->state));
   return Status::OK;
 }
 
-Status FarmServiceImpl::FetchOutput(grpc::ServerContext*, const v1::FetchOutputRequest* req,
+Status FarmServiceImpl::FetchOutput(grpc::ServerContext* ctx, const v1::FetchOutputRequest* req,
                                     grpc::ServerWriter<v1::OutputChunk>* writer) {
+  if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
   auto j = jobs_->job(req->job_id());
   if (!j) return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
   if (j->state != JobState::Done)
@@ -227,9 +236,10 @@ Status FarmServiceImpl::FetchOutput(grpc::ServerContext*, const v1::FetchOutputR
 
 // ---- Workers ---------------------------------------------------------------------------
 
-Status WorkersServiceImpl::RegisterWorker(grpc::ServerContext*,
+Status WorkersServiceImpl::RegisterWorker(grpc::ServerContext* ctx,
                                           const v1::RegisterWorkerRequest* req,
                                           v1::RegisterWorkerResponse* resp) {
+  if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   std::string err;
   std::string id = jobs_->register_worker(req->name(), req->version(), req->cores(), &err);
   if (id.empty()) {
@@ -241,8 +251,9 @@ Status WorkersServiceImpl::RegisterWorker(grpc::ServerContext*,
   return Status::OK;
 }
 
-Status WorkersServiceImpl::LeaseBuckets(grpc::ServerContext*, const v1::LeaseRequest* req,
+Status WorkersServiceImpl::LeaseBuckets(grpc::ServerContext* ctx, const v1::LeaseRequest* req,
                                         v1::LeaseResponse* resp) {
+  if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   bool unknown = false;
   auto g = jobs_->lease(req->worker_id(), req->max_buckets(), &unknown);
   if (unknown) return Status(StatusCode::NOT_FOUND, "unknown worker; register again");
@@ -268,8 +279,9 @@ Status WorkersServiceImpl::LeaseBuckets(grpc::ServerContext*, const v1::LeaseReq
   return Status::OK;
 }
 
-Status WorkersServiceImpl::Heartbeat(grpc::ServerContext*, const v1::HeartbeatRequest* req,
+Status WorkersServiceImpl::Heartbeat(grpc::ServerContext* ctx, const v1::HeartbeatRequest* req,
                                      v1::HeartbeatResponse* resp) {
+  if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   bool unknown = false;
   std::vector<std::string> ids(req->lease_ids().begin(), req->lease_ids().end());
   for (const auto& c : jobs_->heartbeat(req->worker_id(), ids, &unknown))
@@ -278,9 +290,10 @@ Status WorkersServiceImpl::Heartbeat(grpc::ServerContext*, const v1::HeartbeatRe
   return Status::OK;
 }
 
-Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext*,
+Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext* ctx,
                                           const v1::CompleteBucketRequest* req,
                                           v1::CompleteBucketResponse* resp) {
+  if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   if (sha256_hex(req->tile()) != req->tile_digest())
     return Status(StatusCode::INVALID_ARGUMENT, "tile does not match its digest");
   auto found = jobs_->bucket_rect(req->job_id(), req->frame(), req->bucket());
@@ -304,16 +317,18 @@ Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext*,
   return Status::OK;
 }
 
-Status WorkersServiceImpl::FailBucket(grpc::ServerContext*, const v1::FailBucketRequest* req,
+Status WorkersServiceImpl::FailBucket(grpc::ServerContext* ctx, const v1::FailBucketRequest* req,
                                       v1::FailBucketResponse*) {
+  if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   std::vector<int> buckets(req->buckets().begin(), req->buckets().end());
   jobs_->fail(req->worker_id(), req->lease_id(), req->job_id(), req->frame(), buckets,
               req->kind() == v1::FAILURE_SCENE, req->message());
   return Status::OK;
 }
 
-Status WorkersServiceImpl::GetBlobs(grpc::ServerContext*, const v1::GetBlobsRequest* req,
+Status WorkersServiceImpl::GetBlobs(grpc::ServerContext* ctx, const v1::GetBlobsRequest* req,
                                     grpc::ServerWriter<v1::BlobChunk>* writer) {
+  if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   for (const auto& d : req->digests()) {
     auto data = blobs_->get(d);
     if (!data) return Status(StatusCode::NOT_FOUND, "no blob " + d);

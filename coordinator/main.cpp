@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <cstdio>
+#include <stdexcept>
 #include <thread>
 
 #include "coordinator/coordinator.h"
@@ -31,8 +33,31 @@ int main(int argc, char** argv) {
                "fsync every tile and commit: survive a machine crash, not only a killed process");
   std::string port_file;
   app.add_option("--port-file", port_file, "write the chosen port to this file once listening");
+  std::string token_file, worker_token_file;
+  app.add_option("--token-file", token_file,
+                 "bearer tokens (one per line) that clients and workers must send");
+  app.add_option("--worker-token-file", worker_token_file,
+                 "separate tokens for workers (default: those of --token-file)");
+  app.add_option("--tls-cert", cfg.transport.tls_cert_file, "PEM certificate: serve TLS only");
+  app.add_option("--tls-key", cfg.transport.tls_key_file, "its PEM private key");
+  app.add_option("--tls-client-ca", cfg.transport.tls_client_ca_file,
+                 "PEM CA that must sign every client's certificate (mutual TLS)");
   app.set_version_flag("--version", std::string("reyes-coordinator ") + REYES_VERSION);
   CLI11_PARSE(app, argc, argv);
+  try {
+    if (cfg.transport.tls_cert_file.empty() != cfg.transport.tls_key_file.empty())
+      throw std::runtime_error("--tls-cert and --tls-key go together");
+    if (!cfg.transport.tls_client_ca_file.empty() && cfg.transport.tls_cert_file.empty())
+      throw std::runtime_error("--tls-client-ca needs --tls-cert and --tls-key");
+    if (!token_file.empty())
+      cfg.client_tokens = reyes::TokenGate(reyes::read_token_file(token_file));
+    cfg.worker_tokens = worker_token_file.empty()
+                            ? cfg.client_tokens
+                            : reyes::TokenGate(reyes::read_token_file(worker_token_file));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
   spdlog::set_pattern("[%H:%M:%S.%e] [coordinator] %^%l%$ %v");
   cfg.data_dir = data_dir;
   cfg.scheduler.worker_timeout_seconds = std::max(15.0, cfg.scheduler.lease_seconds * 3);

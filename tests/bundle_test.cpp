@@ -7,6 +7,7 @@
 #include "common/bundle/bundle_packer.h"
 #include "common/core/sha256.h"
 #include "common/image/tile_codec.h"
+#include "common/rib/scene_loader.h"
 
 namespace reyes {
 namespace {
@@ -91,6 +92,51 @@ TEST(Bundle, PacksReferencedArchivesAndNothingOutside) {
   evil.files.push_back({"../../escape.rib", b.manifest.files[0].digest, 1});
   EXPECT_FALSE(materialize_bundle(evil, store, t.p / "out2", &err));
   EXPECT_FALSE(std::filesystem::exists(t.p / "escape.rib"));
+}
+
+// A scene sent to the farm cannot reach outside its own folder nor run anything: absolute
+// paths, "..", a symbolic link out of the folder, and Procedural "RunProgram" and
+// "DynamicLoad" are all refused with a message naming file:line; none of them is packed.
+TEST(ClosedWorld, EscapesAndProgramsAreRefused) {
+  TempDir t;
+  t.write("secret.rib", "Sphere 1 -1 1 360\n");
+  t.write("scene/ok.rib", "Sphere 1 -1 1 360\n");
+  std::filesystem::create_symlink(t.p / "secret.rib", t.p / "scene/link.rib");
+  const std::string head = "WorldBegin\n";
+  struct Case {
+    std::string line, message;
+  } cases[] = {
+      {"ReadArchive \"" + (t.p / "secret.rib").string() + "\"", "absolute path"},
+      {"ReadArchive \"../secret.rib\"", "is outside the scene's folder"},
+      {"ReadArchive \"link.rib\"", "is outside the scene's folder"},
+      {"Procedural \"DelayedReadArchive\" [\"../secret.rib\"] [-1 1 -1 1 -1 1]",
+       "is outside the scene's folder"},
+  };
+  for (const Case& c : cases) {
+    t.write("scene/main.rib", head + c.line + "\nWorldEnd\n");
+    Diagnostics diag;
+    diag.set_quiet(true);
+    BuildResult r = load_rib_file(t.p / "scene/main.rib", diag);
+    ASSERT_FALSE(r.ok()) << c.line;
+    EXPECT_NE(r.errors[0].find("main.rib:2"), std::string::npos) << r.errors[0];
+    EXPECT_NE(r.errors[0].find(c.message), std::string::npos) << r.errors[0];
+    PackedBundle b;
+    std::string err;
+    ASSERT_TRUE(pack_scene(t.p / "scene/main.rib", b, &err)) << err;
+    for (const auto& f : b.manifest.files) EXPECT_EQ(f.path, "main.rib") << c.line;
+  }
+  for (const std::string kind : {"RunProgram", "DynamicLoad"}) {
+    t.write("scene/main.rib",
+            head + "Procedural \"" + kind + "\" [\"/bin/sh\" \"\"] [-1 1 -1 1 -1 1]\nWorldEnd\n");
+    Diagnostics diag;
+    diag.set_quiet(true);
+    BuildResult r = load_rib_file(t.p / "scene/main.rib", diag);
+    ASSERT_TRUE(r.ok());
+    auto w = diag.warnings();
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("main.rib:2: Procedural \"" + kind + "\" refused"), std::string::npos)
+        << w[0];
+  }
 }
 
 TEST(TileCodec, RoundTripAndCorruption) {

@@ -1,5 +1,5 @@
 add_library(reyes_worker_lib STATIC scene_cache.cpp worker.cpp)
-target_link_libraries(reyes_worker_lib PUBLIC reyes_core reyes_proto TBB::tbb)
+target_link_libraries(reyes_worker_lib PUBLIC reyes_core reyes_proto reyes_net TBB::tbb)
 
 add_executable(reyes-worker main.cpp)
 target_link_libraries(reyes-worker PRIVATE reyes_worker_lib CLI11::CLI11)

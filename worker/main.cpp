@@ -26,10 +26,26 @@ int main(int argc, char** argv) {
   app.add_option("--cache-bytes", cfg.cache_bytes, "size bound of the blob cache")
       ->capture_default_str();
   app.add_option("--version-override", cfg.version, "report this version (tests only)")->group("");
+  std::string token_file;
+  app.add_option("--token-file", token_file,
+                 "bearer token for the coordinator (first line; default $REYES_TOKEN)");
+  app.add_option("--tls-ca", cfg.transport.tls_ca_file,
+                 "PEM CA that signed the coordinator's certificate: connect with TLS");
+  app.add_option("--tls-cert", cfg.transport.tls_cert_file,
+                 "this worker's PEM certificate (mutual TLS)");
+  app.add_option("--tls-key", cfg.transport.tls_key_file, "its PEM private key");
   app.set_version_flag("--version", std::string("reyes-worker ") + REYES_VERSION);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_pattern("[%H:%M:%S.%e] [worker] %^%l%$ %v");
   if (!cache_dir.empty()) cfg.cache_dir = cache_dir;
+  try {
+    cfg.transport.token = reyes::client_token(token_file);
+    if (cfg.transport.tls_cert_file.empty() != cfg.transport.tls_key_file.empty())
+      throw std::runtime_error("--tls-cert and --tls-key go together");
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
   reyes::Worker worker(cfg);
   g_worker = &worker;
   std::signal(SIGTERM, on_signal);

@@ -114,8 +114,7 @@ Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::mo
   args.SetMaxSendMessageSize(cfg_.max_message_bytes);
   args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
-  impl_->channel =
-      grpc::CreateCustomChannel(cfg_.coordinator, grpc::InsecureChannelCredentials(), args);
+  impl_->channel = make_client_channel(cfg_.coordinator, cfg_.transport, args);
   impl_->stub = v1::Workers::NewStub(impl_->channel);
   impl_->scenes = std::make_unique<SceneCache>(cfg_.cache_dir, cfg_.cache_bytes);
   Impl* im = impl_.get();
@@ -218,6 +217,12 @@ int Worker::run() {
       grpc::ClientContext ctx;
       ctx.set_deadline(deadline(5.0));
       grpc::Status st = im.stub->RegisterWorker(&ctx, req, &resp);
+      if (st.error_code() == grpc::StatusCode::UNAUTHENTICATED ||
+          st.error_code() == grpc::StatusCode::PERMISSION_DENIED) {
+        spdlog::error("coordinator refused this worker's credentials: {}", st.error_message());
+        stop_heartbeat();
+        return 4;
+      }
       if (st.error_code() == grpc::StatusCode::FAILED_PRECONDITION) {
         spdlog::error("coordinator refused this worker: {}", st.error_message());
         stop_heartbeat();

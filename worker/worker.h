@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "common/net/transport.h"
 #include "worker/scene_cache.h"
 
 namespace reyes {
@@ -22,6 +23,7 @@ struct WorkerConfig {
   long long cache_bytes = 2LL << 30;
   int max_message_bytes = 64 << 20;
   double max_backoff_seconds = 5.0;
+  ClientTransport transport;  // TLS and the bearer token for the Workers service
 };
 
 struct WorkerStats {
@@ -32,7 +34,8 @@ class Worker {
  public:
   explicit Worker(WorkerConfig cfg);
   ~Worker();
-  // Runs until stop(); returns 0, or 3 when the coordinator refuses this worker's version.
+  // Runs until stop(); returns 0, 3 when the coordinator refuses this worker's version, or
+  // 4 when it refuses its credentials (no token, or a wrong one).
   int run();
   void stop() { stop_ = true; }
   const WorkerStats& stats() const { return stats_; }

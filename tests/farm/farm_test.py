@@ -61,8 +61,13 @@ def stop_all():
 
 
 class Farm:
-    def __init__(self, root, lease_timeout=2.0):
+    """A coordinator and workers. `client_args` go to every `reyes` call (TLS, token),
+    `coord_args` to the coordinator."""
+
+    def __init__(self, root, lease_timeout=2.0, coord_args=(), client_args=()):
         self.root = root
+        self.coord_args = list(coord_args)
+        self.client_args = list(client_args)
         self.data = os.path.join(root, "coord")
         self.port = free_port()
         self.addr = f"127.0.0.1:{self.port}"
@@ -73,7 +78,7 @@ class Farm:
     def start_coordinator(self):
         log = open(os.path.join(self.root, "coordinator.log"), "a")
         self.coord = spawn([os.path.join(BIN, "reyes-coordinator"), "--listen", self.addr, "--data-dir",
-                            self.data, "--lease-timeout", str(self.lease_timeout)], log)
+                            self.data, "--lease-timeout", str(self.lease_timeout), *self.coord_args], log)
         deadline = time.time() + 20
         while time.time() < deadline:
             if self.reyes("status", "--json", check=False, timeout=5).returncode == 0:
@@ -88,9 +93,11 @@ class Farm:
         self.workers.append(w)
         return w
 
-    def reyes(self, *args, check=True, timeout=300, cwd=None):
-        r = subprocess.run([os.path.join(BIN, "reyes"), *args, "--coordinator", self.addr], capture_output=True,
-                           text=True, timeout=timeout, cwd=cwd or self.root)
+    def reyes(self, *args, check=True, timeout=300, cwd=None, env=None, transport=None):
+        extra = self.client_args if transport is None else list(transport)
+        r = subprocess.run([os.path.join(BIN, "reyes"), *args, "--coordinator", self.addr, *extra],
+                           capture_output=True, text=True, timeout=timeout, cwd=cwd or self.root,
+                           env=env)
         check_sanitizers(r.stderr, f"reyes {' '.join(args)}")
         if check and r.returncode != 0:
             raise AssertionError(f"reyes {' '.join(args)} failed ({r.returncode}): {r.stderr}")
@@ -210,6 +217,60 @@ def test_late_worker_gets_work(root, ref):
     farm.start_worker("late", threads=2)
     fetch(farm, job, os.path.join(root, "out"))
     assert_same(ref, os.path.join(root, "out"), "late worker")
+
+
+def submit_and_compare(farm, root, ref, what):
+    out = os.path.join(root, "out")
+    os.makedirs(out)
+    farm.reyes("submit", SCENE, "--wait", "-o", "out.tif", "-q", cwd=out, timeout=600)
+    assert_same(ref, out, what)
+
+
+def make_certs(root):
+    d = os.path.join(root, "certs")
+    subprocess.run(["bash", os.path.join(SCENES, "..", "deploy", "make-certs.sh"), d], check=True,
+                   capture_output=True, timeout=120)
+    return d
+
+
+def test_tokens_are_required_and_checked(root, ref):
+    certs = make_certs(root)
+    token = os.path.join(certs, "token")
+    farm = Farm(root, coord_args=["--token-file", token], client_args=["--token-file", token])
+    farm.start_coordinator()
+    # No token, a wrong token (by REYES_TOKEN): refused with a message saying what to do.
+    r = farm.reyes("status", check=False, timeout=30, transport=[])
+    assert r.returncode != 0 and "needs a bearer token" in r.stderr, r.stderr
+    env = dict(os.environ, REYES_TOKEN="not-the-token")
+    r = farm.reyes("status", check=False, timeout=30, transport=[], env=env)
+    assert r.returncode != 0 and "not accepted" in r.stderr, r.stderr
+    # The token by REYES_TOKEN works as well as by --token-file.
+    env = dict(os.environ, REYES_TOKEN=open(token).read().strip())
+    farm.reyes("status", timeout=30, transport=[], env=env)
+    # A worker without the token is refused and exits 4; with it, it renders the job.
+    w = farm.start_worker("nokey")
+    assert w.wait(timeout=30) == 4, "a worker without a token must be refused"
+    log = open(os.path.join(root, "worker-nokey.log")).read()
+    assert "needs a bearer token" in log, log
+    farm.start_worker("a", threads=2, extra=["--token-file", token])
+    submit_and_compare(farm, root, ref, "farm with tokens")
+
+
+def test_tls_and_mutual_tls(root, ref):
+    certs = make_certs(root)
+    c = lambda n: os.path.join(certs, n)
+    server = ["--tls-cert", c("coordinator.pem"), "--tls-key", c("coordinator.key")]
+    client = ["--tls-ca", c("ca.pem"), "--tls-cert", c("client.pem"), "--tls-key", c("client.key")]
+    farm = Farm(root, coord_args=server + ["--tls-client-ca", c("ca.pem")], client_args=client)
+    farm.start_coordinator()
+    # Plaintext to a TLS port, and TLS without a client certificate: refused, with a hint.
+    r = farm.reyes("status", check=False, timeout=30, transport=[])
+    assert r.returncode != 0 and "--tls-ca" in r.stderr, r.stderr
+    r = farm.reyes("status", check=False, timeout=30, transport=["--tls-ca", c("ca.pem")])
+    assert r.returncode != 0 and "unavailable" in r.stderr, r.stderr
+    farm.start_worker("a", threads=2, extra=["--tls-ca", c("ca.pem"), "--tls-cert", c("worker.pem"),
+                                             "--tls-key", c("worker.key")])
+    submit_and_compare(farm, root, ref, "farm over mutual TLS")
 
 
 def test_bad_scene_fails_with_the_parse_error(root, ref):
