@@ -4,6 +4,8 @@ add_library(reyes_coordinator_lib STATIC
   scene_analysis.cpp
   frame_writer.cpp
   coordinator_service.cpp
+  monitor.cpp
+  monitor_page.cpp
   coordinator.cpp)
 target_link_libraries(reyes_coordinator_lib PUBLIC reyes_core reyes_proto reyes_net SQLite::SQLite3)
 

@@ -50,8 +50,17 @@ bool Coordinator::start(std::string* error) {
     manager_->restore(checked, std::move(a.frames), job_finished(stored.job.state) ? "" : a.error);
     if (!job_finished(stored.job.state)) spdlog::info("resumed job {}", stored.job.id);
   }
-  farm_ = std::make_unique<FarmServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &stopping_);
-  workers_ = std::make_unique<WorkersServiceImpl>(manager_.get(), blobs_.get(), &cfg_);
+  farm_ = std::make_unique<FarmServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &stopping_,
+                                            &counters_);
+  workers_ = std::make_unique<WorkersServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &counters_);
+  if (!cfg_.http_listen.empty()) {
+    monitor_ = std::make_unique<Monitor>(manager_.get(), &counters_, cfg_.data_dir);
+    http_ = std::make_unique<HttpServer>();
+    monitor_->install(*http_);
+    if (!http_->start(cfg_.http_listen, error)) return false;
+    spdlog::info("web monitor and /metrics on http://{}:{}/",
+                 cfg_.http_listen.substr(0, cfg_.http_listen.rfind(':')), http_->port());
+  }
   grpc::ServerBuilder builder;
   std::shared_ptr<grpc::ServerCredentials> creds;
   try {
@@ -101,6 +110,7 @@ void Coordinator::background_loop() {
 
 void Coordinator::shutdown() {
   if (stopping_.exchange(true)) return;
+  if (http_) http_->stop();
   if (server_) server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   if (background_.joinable()) background_.join();
 }

@@ -8,8 +8,11 @@
 #include <string>
 #include <thread>
 
+#include "common/net/http_server.h"
 #include "common/net/transport.h"
+#include "coordinator/farm_counters.h"
 #include "coordinator/job_manager.h"
+#include "coordinator/monitor.h"
 
 namespace grpc {
 class Server;
@@ -37,6 +40,8 @@ struct CoordinatorConfig {
   // (submit, watch, status, cancel, fetch), worker_tokens for the Workers service.
   ServerTransport transport;
   TokenGate client_tokens, worker_tokens;
+  // host:port for /metrics and the web monitor; empty: no HTTP.
+  std::string http_listen;
 };
 
 class Coordinator {
@@ -46,6 +51,7 @@ class Coordinator {
   // Opens the store, restores unfinished jobs, binds and starts serving.
   bool start(std::string* error);
   int port() const { return port_; }
+  int http_port() const { return http_ ? http_->port() : 0; }
   // Stops serving and the background loop; safe to call twice.
   void shutdown();
   void wait();
@@ -61,6 +67,9 @@ class Coordinator {
   std::unique_ptr<FarmServiceImpl> farm_;
   std::unique_ptr<WorkersServiceImpl> workers_;
   std::unique_ptr<grpc::Server> server_;
+  FarmCounters counters_;
+  std::unique_ptr<Monitor> monitor_;
+  std::unique_ptr<HttpServer> http_;
   std::thread background_;
   std::atomic<bool> stopping_{false};
   int port_ = 0;

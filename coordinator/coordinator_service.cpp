@@ -126,6 +126,7 @@ Status FarmServiceImpl::PutBlobs(grpc::ServerContext* ctx,
     if (chunk.last()) {
       std::string err;
       if (!blobs_->put(digest, data, &err)) return Status(StatusCode::INVALID_ARGUMENT, err);
+      counters_->blob_bytes_in += static_cast<long long>(data.size());
       ++stored;
       digest.clear();
       data.clear();
@@ -227,6 +228,7 @@ Status FarmServiceImpl::FetchOutput(grpc::ServerContext* ctx, const v1::FetchOut
     for (const auto& name : f.outputs) {
       auto data = read_whole_file(output_dir(cfg_->data_dir, j->id) / name);
       if (!data) return Status(StatusCode::DATA_LOSS, "output " + name + " is missing");
+      counters_->output_bytes_out += static_cast<long long>(data->size());
       if (!stream_chunks<v1::OutputChunk>(writer, *data,
                                           [&](v1::OutputChunk& c) { c.set_name(name); }))
         return Status::OK;
@@ -312,6 +314,18 @@ Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext* ctx,
     return Status(StatusCode::INTERNAL, "cannot store tile");
   CompleteResult r = jobs_->complete(req->worker_id(), req->lease_id(), req->job_id(), req->frame(),
                                      req->bucket(), req->tile_digest(), req->grids_shaded_again());
+  counters_->tile_bytes_in += static_cast<long long>(req->tile().size());
+  if (r.accepted) {
+    ++counters_->buckets_accepted;
+    if (req->render_seconds() > 0) counters_->bucket_seconds.observe(req->render_seconds());
+  } else {
+    ++counters_->buckets_rejected;
+  }
+  spdlog::debug(
+      "event=bucket_complete job={} frame={} bucket={} worker={} seconds={:.4f} "
+      "accepted={} reason=\"{}\"",
+      req->job_id(), req->frame(), req->bucket(), req->worker_id(), req->render_seconds(),
+      r.accepted, r.reason);
   resp->set_accepted(r.accepted);
   resp->set_reason(r.reason);
   return Status::OK;
@@ -332,6 +346,7 @@ Status WorkersServiceImpl::GetBlobs(grpc::ServerContext* ctx, const v1::GetBlobs
   for (const auto& d : req->digests()) {
     auto data = blobs_->get(d);
     if (!data) return Status(StatusCode::NOT_FOUND, "no blob " + d);
+    counters_->blob_bytes_out += static_cast<long long>(data->size());
     if (!stream_chunks<v1::BlobChunk>(writer, *data, [&](v1::BlobChunk& c) { c.set_digest(d); }))
       return Status::OK;
   }

@@ -6,6 +6,7 @@
 
 #include "common/bundle/blob_store.h"
 #include "coordinator/coordinator.h"
+#include "coordinator/farm_counters.h"
 #include "coordinator/job_manager.h"
 #include "reyes/v1/farm.grpc.pb.h"
 
@@ -14,8 +15,8 @@ namespace reyes {
 class FarmServiceImpl final : public reyes::v1::Farm::Service {
  public:
   FarmServiceImpl(JobManager* jobs, BlobStore* blobs, const CoordinatorConfig* cfg,
-                  const std::atomic<bool>* stopping)
-      : jobs_(jobs), blobs_(blobs), cfg_(cfg), stopping_(stopping) {}
+                  const std::atomic<bool>* stopping, FarmCounters* counters)
+      : jobs_(jobs), blobs_(blobs), cfg_(cfg), stopping_(stopping), counters_(counters) {}
 
   grpc::Status FindMissingBlobs(grpc::ServerContext*, const v1::FindMissingBlobsRequest*,
                                 v1::FindMissingBlobsResponse*) override;
@@ -38,12 +39,14 @@ class FarmServiceImpl final : public reyes::v1::Farm::Service {
   BlobStore* blobs_;
   const CoordinatorConfig* cfg_;
   const std::atomic<bool>* stopping_;
+  FarmCounters* counters_;
 };
 
 class WorkersServiceImpl final : public reyes::v1::Workers::Service {
  public:
-  WorkersServiceImpl(JobManager* jobs, BlobStore* blobs, const CoordinatorConfig* cfg)
-      : jobs_(jobs), blobs_(blobs), cfg_(cfg) {}
+  WorkersServiceImpl(JobManager* jobs, BlobStore* blobs, const CoordinatorConfig* cfg,
+                     FarmCounters* counters)
+      : jobs_(jobs), blobs_(blobs), cfg_(cfg), counters_(counters) {}
 
   grpc::Status RegisterWorker(grpc::ServerContext*, const v1::RegisterWorkerRequest*,
                               v1::RegisterWorkerResponse*) override;
@@ -62,6 +65,7 @@ class WorkersServiceImpl final : public reyes::v1::Workers::Service {
   JobManager* jobs_;
   BlobStore* blobs_;
   const CoordinatorConfig* cfg_;
+  FarmCounters* counters_;
 };
 
 // Message conversions shared by the adapters and the clients.

@@ -477,6 +477,18 @@ size_t JobManager::live_workers() const {
   return workers_.size();
 }
 
+std::vector<WorkerRec> JobManager::workers() const {
+  std::lock_guard lock(mu_);
+  std::vector<WorkerRec> out;
+  for (const auto& [id, w] : workers_) out.push_back(w);
+  return out;
+}
+
+size_t JobManager::active_leases() const {
+  std::lock_guard lock(mu_);
+  return leases_.size();
+}
+
 bool JobManager::worker_suspect(const std::string& worker_id) const {
   std::lock_guard lock(mu_);
   auto it = workers_.find(worker_id);

@@ -71,6 +71,9 @@ class JobManager {
   // Bumped on every change, for watchers.
   unsigned long long generation() const;
   size_t live_workers() const;
+  std::vector<WorkerRec> workers() const;  // a snapshot, for the monitor and /metrics
+  size_t active_leases() const;
+  double now() const { return now_(); }  // the injected clock
   bool worker_suspect(const std::string& worker_id) const;
 
  private:

@@ -33,6 +33,13 @@ int main(int argc, char** argv) {
                "fsync every tile and commit: survive a machine crash, not only a killed process");
   std::string port_file;
   app.add_option("--port-file", port_file, "write the chosen port to this file once listening");
+  app.add_option("--http", cfg.http_listen,
+                 "host:port for the web monitor and Prometheus /metrics (off by default)");
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level,
+                 "trace, debug, info, warn or error (debug: one "
+                 "line per bucket, key=value)")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   std::string token_file, worker_token_file;
   app.add_option("--token-file", token_file,
                  "bearer tokens (one per line) that clients and workers must send");
@@ -59,6 +66,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   spdlog::set_pattern("[%H:%M:%S.%e] [coordinator] %^%l%$ %v");
+  spdlog::set_level(spdlog::level::from_str(log_level));
   cfg.data_dir = data_dir;
   cfg.scheduler.worker_timeout_seconds = std::max(15.0, cfg.scheduler.lease_seconds * 3);
   reyes::Coordinator coord(cfg);

@@ -33,16 +33,16 @@ add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:reyes> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)
 
-# Farm tests with real processes on loopback (coordinator, workers, client; SIGKILL faults).
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Farm tests with real processes on loopback (coordinator, workers, client; SIGKILL faults;
+# the web monitor in headless Chromium, its screenshot checked with Debian's PIL).
+find_program(REYES_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME farm_processes
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.py
+         COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.py
                  $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(farm_processes PROPERTIES TIMEOUT 1500)
 
 # The error-against-time tool (bench/error_vs_time.py) in its quick mode. It plots with
 # Debian's matplotlib, so it runs under the system Python.
-find_program(REYES_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME accuracy_tool
          COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_tool_test.py
                  $<TARGET_FILE:reyes> ${PROJECT_SOURCE_DIR})

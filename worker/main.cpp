@@ -5,6 +5,7 @@
 #include <csignal>
 #include <thread>
 
+#include "common/net/http_server.h"
 #include "worker/worker.h"
 
 namespace {
@@ -26,6 +27,10 @@ int main(int argc, char** argv) {
   app.add_option("--cache-bytes", cfg.cache_bytes, "size bound of the blob cache")
       ->capture_default_str();
   app.add_option("--version-override", cfg.version, "report this version (tests only)")->group("");
+  std::string metrics_addr, log_level = "info";
+  app.add_option("--metrics", metrics_addr, "host:port for Prometheus /metrics (off by default)");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn or error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   std::string token_file;
   app.add_option("--token-file", token_file,
                  "bearer token for the coordinator (first line; default $REYES_TOKEN)");
@@ -46,8 +51,22 @@ int main(int argc, char** argv) {
     spdlog::error("{}", e.what());
     return 2;
   }
+  spdlog::set_level(spdlog::level::from_str(log_level));
   reyes::Worker worker(cfg);
   g_worker = &worker;
+  reyes::HttpServer http;
+  if (!metrics_addr.empty()) {
+    http.route("/metrics", [&worker](const reyes::HttpRequest&) {
+      return reyes::HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8",
+                                 reyes::worker_metrics(worker.stats(), worker.threads())};
+    });
+    std::string err;
+    if (!http.start(metrics_addr, &err)) {
+      spdlog::error("{}", err);
+      return 2;
+    }
+    spdlog::info("metrics on http://{}/metrics (port {})", metrics_addr, http.port());
+  }
   std::signal(SIGTERM, on_signal);
   std::signal(SIGINT, on_signal);
   return worker.run();

@@ -99,6 +99,20 @@ struct Worker::Impl {
   std::unique_ptr<Outbox> outbox;
 };
 
+std::string worker_metrics(const WorkerStats& s, int threads) {
+  std::string out;
+  write_metric(out, "reyes_worker_threads", "gauge", "Render threads.", {{"", double(threads)}});
+  write_metric(out, "reyes_worker_buckets_total", "counter", "Buckets rendered.",
+               {{"", double(s.buckets.load())}});
+  write_metric(out, "reyes_worker_leases_total", "counter", "Leases taken.",
+               {{"", double(s.leases.load())}});
+  s.bucket_seconds.write(out, "reyes_worker_bucket_render_seconds", "Wall time per bucket.");
+  write_metric(out, "reyes_worker_bytes_total", "counter", "Bytes moved, by kind and direction.",
+               {{"kind=\"blob\",direction=\"in\"", double(s.blob_bytes_in.load())},
+                {"kind=\"tile\",direction=\"out\"", double(s.tile_bytes_out.load())}});
+  return out;
+}
+
 Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::move(cfg)) {
   if (cfg_.threads <= 0) cfg_.threads = static_cast<int>(std::thread::hardware_concurrency());
   if (cfg_.name.empty()) {
@@ -284,6 +298,7 @@ int Worker::run() {
         while (reader->Read(&c)) {
           if (!c.digest().empty()) digest = c.digest(), data.clear();
           data += c.data();
+          stats_.blob_bytes_in += static_cast<long long>(c.data().size());
           if (c.last() && !store.put(digest, data, err))
             return false;  // verified against its digest
         }
@@ -340,8 +355,12 @@ int Worker::run() {
               BucketContext ctx;
               ctx.grids = work->grids.get();
               try {
+                const auto t0 = std::chrono::steady_clock::now();
                 Tile tile = render_bucket(*work->scenes->built.frames[l.frame()],
                                           *work->scenes->setups[l.frame()], rect, ctx);
+                const double seconds =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                stats_.bucket_seconds.observe(seconds);
                 auto req = std::make_unique<v1::CompleteBucketRequest>();
                 req->set_worker_id(wid);
                 req->set_lease_id(l.lease_id());
@@ -350,6 +369,10 @@ int Worker::run() {
                 req->set_bucket(b.index());
                 req->set_tile(encode_tile(tile));
                 req->set_tile_digest(sha256_hex(req->tile()));
+                req->set_render_seconds(seconds);
+                stats_.tile_bytes_out += static_cast<long long>(req->tile().size());
+                spdlog::debug("event=bucket_rendered job={} frame={} bucket={} seconds={:.4f}",
+                              l.job_id(), l.frame(), b.index(), seconds);
                 req->set_grids_shaded_again(static_cast<long long>(ctx.stats.grids_shaded_again));
                 im.outbox->push(std::move(req));  // sent by the outbox thread
                 ++stats_.buckets;

@@ -9,6 +9,7 @@
 #include <set>
 #include <string>
 
+#include "common/net/prometheus.h"
 #include "common/net/transport.h"
 #include "worker/scene_cache.h"
 
@@ -28,7 +29,12 @@ struct WorkerConfig {
 
 struct WorkerStats {
   std::atomic<long long> buckets{0}, leases{0}, grids_shaded_again{0};
+  std::atomic<long long> blob_bytes_in{0}, tile_bytes_out{0};
+  Histogram bucket_seconds{render_seconds_bounds()};
 };
+
+// Prometheus text for a worker's /metrics.
+std::string worker_metrics(const WorkerStats& stats, int threads);
 
 class Worker {
  public:
@@ -39,6 +45,7 @@ class Worker {
   int run();
   void stop() { stop_ = true; }
   const WorkerStats& stats() const { return stats_; }
+  int threads() const { return cfg_.threads; }
 
  private:
   struct Impl;

@@ -273,6 +273,76 @@ def test_tls_and_mutual_tls(root, ref):
     submit_and_compare(farm, root, ref, "farm over mutual TLS")
 
 
+def chromium(url, *flags, timeout=60):
+    """Headless Chromium (Debian's) on the monitor page; returns its stdout."""
+    exe = shutil.which("chromium") or shutil.which("chromium-browser")
+    assert exe, "chromium is not installed (deploy/install-deps.sh installs it)"
+    r = subprocess.run([exe, "--headless=new", "--no-sandbox", "--disable-gpu",
+                        "--no-first-run", "--user-data-dir=" + tempfile.mkdtemp(),
+                        "--window-size=1000,900", "--virtual-time-budget=2000", *flags, url],
+                       capture_output=True, text=True, timeout=timeout)
+    return r.stdout
+
+
+def http_get(url):
+    import urllib.request
+    with urllib.request.urlopen(url, timeout=10) as r:
+        return r.read()
+
+
+def test_web_monitor_and_metrics(root, ref):
+    """The coordinator's web monitor in headless Chromium: it loads, shows the running job,
+    and its preview fills in as tiles arrive; /metrics on coordinator and worker."""
+    import re
+    hport, wport = free_port(), free_port()
+    farm = Farm(root, coord_args=["--http", f"127.0.0.1:{hport}"])
+    farm.start_coordinator()
+    url = f"http://127.0.0.1:{hport}/"
+    # A slower copy of the demo (more samples), so that it is caught while it renders.
+    scene = os.path.join(root, "slow.rib")
+    text = open(os.path.join(SCENES, "demo.rib")).read().replace("PixelSamples 4 4", "PixelSamples 8 8")
+    open(scene, "w").write(text)
+    job = farm.reyes("submit", scene, "-q", timeout=60).stdout.strip().split()[-1]
+    farm.start_worker("a", threads=1, extra=["--metrics", f"127.0.0.1:{wport}"])
+    deadline = time.time() + 120
+    while time.time() < deadline:  # wait until some tiles are in, but not all
+        st = farm.status(job)
+        if st["frames"] and st["frames"][0]["done"] >= 20:
+            break
+        time.sleep(0.2)
+    dom = chromium(url, "--dump-dom")
+    assert job in dom, "the page does not list the job"
+    assert re.search(r'state-running">running', dom), "the job is not shown running"
+    covered = float(re.search(r'data-covered="([0-9.]+)"', dom).group(1))
+    assert 0.0 < covered < 1.0, f"preview of a running frame should be partly filled: {covered}"
+    shot = os.path.join(root, "monitor.png")
+    chromium(url, "--screenshot=" + shot)
+    png = open(shot, "rb").read()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n", "the screenshot is not a PNG"
+    width, height = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
+    assert (width, height) == (1000, 900), (width, height)
+    try:  # with Debian's PIL: the preview holds rendered pixels (the teapot's colours)
+        from PIL import Image
+        im = Image.open(shot).convert("RGB")
+        colours = {im.getpixel((x, y)) for x in range(16, 656, 8) for y in range(280, 760, 8)}
+        assert len(colours) > 20, f"the preview looks empty ({len(colours)} colours)"
+    except ImportError:
+        pass
+    metrics = http_get(url + "metrics").decode()
+    for name in ("reyes_jobs{", "reyes_buckets{", "reyes_leases", "reyes_workers",
+                 "reyes_bucket_render_seconds_bucket{", "reyes_bytes_total{"):
+        assert name in metrics, f"/metrics lacks {name}"
+    assert 'reyes_jobs{state="running"} 1' in metrics, metrics
+    wm = http_get(f"http://127.0.0.1:{wport}/metrics").decode()
+    assert re.search(r"^reyes_worker_buckets_total [1-9]", wm, re.M), wm
+    out = os.path.join(root, "out")
+    os.makedirs(out)
+    farm.reyes("fetch", job, "--wait", "-o", "slow.tif", cwd=out, timeout=600)
+    dom = chromium(url, "--dump-dom")
+    assert re.search(r'state-done">done', dom), "the finished job is not shown done"
+    assert 'data-covered="1.0000"' in dom, "the finished frame's preview is not full"
+
+
 def test_bad_scene_fails_with_the_parse_error(root, ref):
     farm = Farm(root)
     farm.start_coordinator()

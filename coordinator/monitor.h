@@ -1,0 +1,33 @@
+#pragma once
+// The coordinator's HTTP face (--http ADDR): Prometheus /metrics, the web monitor page (/),
+// its JSON status (/api/status) and a live preview of a frame from the tiles done so far
+// (/api/preview?job=J&frame=I). Reads the job manager's state; changes nothing.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "common/net/http_server.h"
+#include "coordinator/farm_counters.h"
+#include "coordinator/job_manager.h"
+
+namespace reyes {
+
+class Monitor {
+ public:
+  Monitor(const JobManager* jobs, const FarmCounters* counters, std::filesystem::path data_dir)
+      : jobs_(jobs), counters_(counters), data_dir_(std::move(data_dir)) {}
+  void install(HttpServer& http) const;
+
+  std::string metrics() const;
+  std::string status_json() const;
+  // The frame at most `max_side` pixels on its longer side: "RGBA" + width + height (uint32,
+  // little-endian) + 8-bit RGBA rows; buckets not done yet are transparent.
+  std::optional<std::string> preview(const std::string& job, int frame, int max_side) const;
+
+ private:
+  const JobManager* jobs_;
+  const FarmCounters* counters_;
+  std::filesystem::path data_dir_;
+};
+
+}  // namespace reyes
