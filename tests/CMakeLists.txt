@@ -47,3 +47,18 @@ add_test(NAME accuracy_tool
          COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_tool_test.py
                  $<TARGET_FILE:reyes> ${PROJECT_SOURCE_DIR})
 set_tests_properties(accuracy_tool PROPERTIES TIMEOUT 900)
+
+# deploy/k8s: what can be validated without a cluster (YAML, images, ports, wiring).
+add_test(NAME k8s_manifests
+         COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/k8s_manifests_test.py
+                 ${PROJECT_SOURCE_DIR})
+
+# The docker-compose farm, really brought up (images from a locally made base image, three
+# workers, one killed mid-frame, same bytes as the embedded render). Release builds only:
+# the images carry these binaries, and sanitizer runtimes are not in them.
+if(NOT REYES_SANITIZE AND NOT REYES_TSAN)
+  add_test(NAME compose_farm
+           COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/compose/compose_test.py
+                   $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(compose_farm PROPERTIES TIMEOUT 2400 RUN_SERIAL TRUE)
+endif()
