@@ -11,7 +11,7 @@ PACKAGES=(
   libosd-dev libcpp-httplib-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev
-  chromium debootstrap python3-yaml
+  chromium debootstrap python3-yaml docker-compose
   python3-numpy python3-matplotlib python3-pil
 )
 
