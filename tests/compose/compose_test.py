@@ -1,9 +1,11 @@
 #!/usr/bin/python3
-"""The local farm of deploy/docker-compose.yml, really brought up: builds the images (the
-base image is made locally when no registry can be reached), starts a coordinator and three
-workers, renders a frame submitted from the host with `reyes submit`, kills one worker
-container mid-frame, and checks the image is the same bytes as the embedded render. Tears
-everything down (containers, network, volume) even on failure. Every wait is bounded.
+"""The local farm of deploy/docker-compose.yml, really brought up, with TLS and a bearer
+token (deploy/docker-compose.tls.yml, certificates from deploy/make-certs.sh): builds the
+images (the base image is made locally when no registry can be reached), starts a
+coordinator and three workers, renders a frame submitted from the host with `reyes submit`,
+kills one worker container mid-frame, and checks the image is the same bytes as the
+embedded render; a client without the token is refused. Tears everything down
+(containers, network, volume) even on failure. Every wait is bounded.
 
 usage: compose_test.py BIN_DIR REPO_ROOT"""
 import json
@@ -47,14 +49,21 @@ def main():
         shutil.copy2(os.path.join(BIN, b), os.path.join(ctx, "build", "bin", b))
     shutil.copytree(os.path.join(ROOT, "deploy"), os.path.join(ctx, "deploy"),
                     ignore=shutil.ignore_patterns("certs"))
-    compose = ["docker-compose", "-p", PROJECT, "-f", os.path.join(ctx, "deploy", "docker-compose.yml")]
+    certs = os.path.join(ctx, "deploy", "certs")
+    run(["bash", os.path.join(ctx, "deploy", "make-certs.sh"), certs], timeout=120)
+    for f in os.listdir(certs):  # the containers' user (uid 999) reads them; test only
+        os.chmod(os.path.join(certs, f), 0o644)
+    compose = ["docker-compose", "-p", PROJECT, "-f", os.path.join(ctx, "deploy", "docker-compose.yml"),
+               "-f", os.path.join(ctx, "deploy", "docker-compose.tls.yml")]
     try:
         t0 = time.time()
         run(["bash", os.path.join(ROOT, "deploy", "docker", "base-image.sh")], timeout=1800)
         print(f"base image ready ({time.time() - t0:.0f}s)", flush=True)
         run(compose + ["build"], timeout=900, env=env)
         run(compose + ["up", "-d", "--scale", "worker=3"], timeout=300, env=env)
-        reyes = lambda *a, **k: run([os.path.join(BIN, "reyes"), *a], env=env, **k)
+        tls = ["--tls-ca", os.path.join(certs, "ca.pem")]
+        env["REYES_TOKEN"] = open(os.path.join(certs, "token")).read().strip()
+        reyes = lambda *a, **k: run([os.path.join(BIN, "reyes"), *a, *tls], env=env, **k)
         deadline = time.time() + 90
         while True:  # the coordinator answers and all three workers registered
             import urllib.request
@@ -69,6 +78,11 @@ def main():
                 run(compose + ["logs", "--tail", "30"], timeout=60, env=env, check=False).stdout
             time.sleep(0.5)
         print(f"farm up ({time.time() - t0:.0f}s)", flush=True)
+        no_token = dict(env)
+        del no_token["REYES_TOKEN"]
+        r = run([os.path.join(BIN, "reyes"), "status", "--coordinator", addr, *tls], timeout=60,
+                env=no_token, check=False)
+        assert r.returncode != 0 and "needs a bearer token" in r.stderr, r.stderr
         # A frame slow enough to catch mid-way (the demo at 16x16 samples).
         scene = os.path.join(tmp, "slow.rib")
         text = open(os.path.join(ROOT, "scenes", "demo.rib")).read()
