@@ -48,7 +48,7 @@ bool Coordinator::start(std::string* error) {
         b.state = int(BucketState::Pending);
     }
     manager_->restore(checked, std::move(a.frames), job_finished(stored.job.state) ? "" : a.error);
-    if (!job_finished(stored.job.state)) spdlog::info("resumed job {}", stored.job.id);
+    if (!job_finished(stored.job.state)) spdlog::info("event=job_resumed job={}", stored.job.id);
   }
   farm_ = std::make_unique<FarmServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &stopping_,
                                             &counters_);
@@ -97,9 +97,10 @@ void Coordinator::background_loop() {
       try {
         auto names = write_frame(cfg_.data_dir, *job, frame);
         manager_->frame_written(job_id, frame, names);
-        spdlog::info("job {} frame {} written", job_id, job->frames[frame].spec.number);
+        spdlog::info("event=frame_written job={} frame={}", job_id, job->frames[frame].spec.number);
       } catch (const std::exception& e) {
-        spdlog::error("job {} frame {}: {}", job_id, frame, e.what());
+        spdlog::error("event=frame_write_failed job={} frame={} error=\"{}\"", job_id, frame,
+                      e.what());
         manager_->fail("", "", job_id, frame, {}, true,
                        std::string("cannot write the frame: ") + e.what());
       }

@@ -157,7 +157,7 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobR
                   "bad output name \"" + req->output_override() + "\"");
   std::string id = jobs_->submit(name, req->priority(), m, req->bucket_size(), std::move(a.frames),
                                  a.error, override_name);
-  spdlog::info("job {} submitted: {}{}", id, name, a.error.empty() ? "" : " (scene error)");
+  spdlog::info("event=job_submitted job={} name=\"{}\" scene_error={}", id, name, !a.error.empty());
   resp->set_job_id(id);
   return Status::OK;
 }
@@ -245,7 +245,7 @@ Status WorkersServiceImpl::RegisterWorker(grpc::ServerContext* ctx,
   std::string err;
   std::string id = jobs_->register_worker(req->name(), req->version(), req->cores(), &err);
   if (id.empty()) {
-    spdlog::warn("refused worker {}: {}", req->name(), err);
+    spdlog::warn("event=worker_refused name=\"{}\" reason=\"{}\"", req->name(), err);
     return Status(StatusCode::FAILED_PRECONDITION, err);
   }
   resp->set_worker_id(id);

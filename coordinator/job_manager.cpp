@@ -207,7 +207,7 @@ std::string JobManager::register_worker(const std::string& name, const std::stri
   WorkerRec w{buf, name, std::max(1, cores), now_(), false};
   workers_[w.id] = w;
   touch_locked();
-  spdlog::info("worker {} ({}) registered with {} cores", w.id, name, w.cores);
+  spdlog::info("event=worker_registered worker={} name=\"{}\" cores={}", w.id, name, w.cores);
   return w.id;
 }
 
@@ -345,8 +345,8 @@ CompleteResult JobManager::complete(const std::string& worker_id, const std::str
   if (b.state == BucketState::Done) {
     if (b.tile_digest != digest) {
       spdlog::error(
-          "job {} frame {} bucket {}: worker {} sent a tile with digest {} but {} is stored; "
-          "marking the worker suspect",
+          "event=tile_mismatch job={} frame={} bucket={} worker={} digest={} stored={} "
+          "(the worker is marked suspect)",
           job_id, fr.spec.number, bucket, worker_id, digest, b.tile_digest);
       if (auto w = workers_.find(worker_id); w != workers_.end()) w->second.suspect = true;
       r.reason = "duplicate tile differs from the stored one";
@@ -384,8 +384,8 @@ void JobManager::fail(const std::string& worker_id, const std::string& lease_id,
     fail_job_locked(*j, message);
     return;
   }
-  spdlog::warn("worker {} failed {} buckets of job {}: {}", worker_id, buckets.size(), job_id,
-               message);
+  spdlog::warn("event=buckets_failed worker={} buckets={} job={} error=\"{}\"", worker_id,
+               buckets.size(), job_id, message);
   j->worker_failures[worker_id] += static_cast<int>(buckets.size());
   auto it = leases_.find(lease_id);
   if (it == leases_.end()) return;
@@ -406,7 +406,7 @@ void JobManager::fail_job_locked(JobRec& j, const std::string& error) {
   for (auto it = leases_.begin(); it != leases_.end();)
     it = it->second.job == j.id ? leases_.erase(it) : std::next(it);
   if (store_) store_->update_job(j);
-  spdlog::error("job {} failed: {}", j.id, error);
+  spdlog::error("event=job_failed job={} error=\"{}\"", j.id, error);
   touch_locked();
 }
 
@@ -438,8 +438,8 @@ int JobManager::expire() {
   int expired = 0;
   for (auto it = leases_.begin(); it != leases_.end();) {
     if (it->second.deadline < t) {
-      spdlog::warn("lease {} of worker {} expired; {} buckets go back to the queue", it->first,
-                   it->second.worker, it->second.buckets.size());
+      spdlog::warn("event=lease_expired lease={} worker={} buckets={} (back to the queue)",
+                   it->first, it->second.worker, it->second.buckets.size());
       LeaseRec l = it->second;
       it = leases_.erase(it);
       release_lease_locked(l, true);

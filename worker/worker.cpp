@@ -139,8 +139,8 @@ Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::mo
       ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
       grpc::Status st = im->stub->CompleteBucket(&ctx, req, &resp);
       if (st.ok()) return;
-      spdlog::warn("bucket {} not delivered ({}); attempt {}", req.bucket(), st.error_message(),
-                   attempt + 1);
+      spdlog::warn("event=tile_not_delivered job={} frame={} bucket={} error=\"{}\" attempt={}",
+                   req.job_id(), req.frame(), req.bucket(), st.error_message(), attempt + 1);
       std::this_thread::sleep_for(std::chrono::milliseconds(200 << attempt));
     }
   });
