@@ -56,7 +56,7 @@ bool Coordinator::start(std::string* error) {
   if (!cfg_.http_listen.empty()) {
     monitor_ = std::make_unique<Monitor>(manager_.get(), &counters_, cfg_.data_dir);
     http_ = std::make_unique<HttpServer>();
-    monitor_->install(*http_);
+    monitor_->install(*http_, &cfg_.client_tokens);
     if (!http_->start(cfg_.http_listen, error)) return false;
     spdlog::info("web monitor and /metrics on http://{}:{}/",
                  cfg_.http_listen.substr(0, cfg_.http_listen.rfind(':')), http_->port());

@@ -175,29 +175,45 @@ std::optional<std::string> Monitor::preview(const std::string& job, int frame, i
   return out;
 }
 
-void Monitor::install(HttpServer& http) const {
-  http.route("/metrics", [this](const HttpRequest&) {
-    return HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8", metrics()};
-  });
-  http.route("/api/status", [this](const HttpRequest&) {
-    return HttpResponse{200, "application/json", status_json()};
-  });
-  http.route("/api/preview", [this](const HttpRequest& r) {
-    auto job = r.params.find("job"), frame = r.params.find("frame");
-    if (job == r.params.end() || frame == r.params.end())
-      return HttpResponse{400, "text/plain", "need job and frame"};
-    int f = -1;
-    try {
-      f = std::stoi(frame->second);
-    } catch (...) {
-    }
-    auto img = preview(job->second, f, 640);
-    if (!img) return HttpResponse{404, "text/plain", "no such job or frame"};
-    return HttpResponse{200, "application/octet-stream", *img};
-  });
-  http.route("/", [](const HttpRequest&) {
-    return HttpResponse{200, "text/html; charset=utf-8", kMonitorPage};
-  });
+void Monitor::install(HttpServer& http, const TokenGate* tokens) const {
+  // Wraps a handler with the token check.
+  auto guarded = [tokens](HttpServer::Handler h) -> HttpServer::Handler {
+    return [tokens, h](const HttpRequest& r) {
+      if (tokens && tokens->enabled()) {
+        std::string token;
+        if (r.authorization.rfind("Bearer ", 0) == 0) token = r.authorization.substr(7);
+        if (auto it = r.params.find("token"); token.empty() && it != r.params.end())
+          token = it->second;
+        if (!tokens->accepts(token))
+          return HttpResponse{401, "text/plain; charset=utf-8",
+                              "this coordinator needs a bearer token: send \"Authorization: "
+                              "Bearer TOKEN\" or open /?token=TOKEN\n"};
+      }
+      return h(r);
+    };
+  };
+  http.route("/metrics", guarded([this](const HttpRequest&) {
+               return HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8", metrics()};
+             }));
+  http.route("/api/status", guarded([this](const HttpRequest&) {
+               return HttpResponse{200, "application/json", status_json()};
+             }));
+  http.route("/api/preview", guarded([this](const HttpRequest& r) {
+               auto job = r.params.find("job"), frame = r.params.find("frame");
+               if (job == r.params.end() || frame == r.params.end())
+                 return HttpResponse{400, "text/plain", "need job and frame"};
+               int f = -1;
+               try {
+                 f = std::stoi(frame->second);
+               } catch (...) {
+               }
+               auto img = preview(job->second, f, 640);
+               if (!img) return HttpResponse{404, "text/plain", "no such job or frame"};
+               return HttpResponse{200, "application/octet-stream", *img};
+             }));
+  http.route("/", guarded([](const HttpRequest&) {
+               return HttpResponse{200, "text/html; charset=utf-8", kMonitorPage};
+             }));
 }
 
 }  // namespace reyes

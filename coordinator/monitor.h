@@ -7,6 +7,7 @@
 #include <string>
 
 #include "common/net/http_server.h"
+#include "common/net/transport.h"
 #include "coordinator/farm_counters.h"
 #include "coordinator/job_manager.h"
 
@@ -16,7 +17,9 @@ class Monitor {
  public:
   Monitor(const JobManager* jobs, const FarmCounters* counters, std::filesystem::path data_dir)
       : jobs_(jobs), counters_(counters), data_dir_(std::move(data_dir)) {}
-  void install(HttpServer& http) const;
+  // With tokens, every route wants one: "Authorization: Bearer T" (Prometheus scrapes) or
+  // "?token=T" (the page passes on the one it was opened with); else 401.
+  void install(HttpServer& http, const TokenGate* tokens) const;
 
   std::string metrics() const;
   std::string status_json() const;

@@ -35,6 +35,9 @@ const char kMonitorPage[] = R"html(<!doctype html>
 <script>
 "use strict";
 let selected = null;  // [job id, frame index]
+// A farm with tokens: the page was opened as /?token=T and passes it on.
+const token = new URLSearchParams(location.search).get("token");
+const auth = token ? "token=" + encodeURIComponent(token) : "";
 function cell(row, text, cls) {
   const td = row.insertCell(); td.textContent = text; if (cls) td.className = cls; return td;
 }
@@ -46,7 +49,9 @@ function progress(done, total) {
 async function refresh() {
   let st;
   try {
-    st = await (await fetch("/api/status")).json();
+    const r = await fetch("/api/status" + (auth ? "?" + auth : ""));
+    if (!r.ok) throw new Error(r.status + " " + (await r.text()));
+    st = await r.json();
     document.getElementById("error").textContent = "";
   } catch (e) {
     document.getElementById("error").textContent = "coordinator not reachable: " + e;
@@ -79,7 +84,8 @@ async function refresh() {
   if (selected) await drawPreview(selected[0], selected[1]);
 }
 async function drawPreview(job, frame) {
-  const r = await fetch("/api/preview?job=" + encodeURIComponent(job) + "&frame=" + frame);
+  const r = await fetch("/api/preview?job=" + encodeURIComponent(job) + "&frame=" + frame +
+                        (auth ? "&" + auth : ""));
   if (!r.ok) return;
   const buf = await r.arrayBuffer(); const v = new DataView(buf);
   const w = v.getUint32(4, true), h = v.getUint32(8, true);

@@ -20,6 +20,7 @@ void HttpServer::route(const std::string& path, Handler handler) {
     HttpRequest r;
     r.path = req.path;
     for (const auto& [k, v] : req.params) r.params[k] = v;
+    r.authorization = req.get_header_value("Authorization");
     HttpResponse out = handler(r);
     res.status = out.status;
     res.set_header("Cache-Control", "no-store");

@@ -11,6 +11,7 @@ namespace reyes {
 struct HttpRequest {
   std::string path;
   std::map<std::string, std::string> params;  // query parameters
+  std::string authorization;                  // the Authorization header, if any
 };
 
 struct HttpResponse {

@@ -114,15 +114,17 @@ grpc::Status TokenGate::check(const grpc::ServerContext* ctx) const {
                         "REYES_TOKEN");
   const std::string value(it->second.data(), it->second.size());
   const std::string prefix = "Bearer ";
-  if (value.compare(0, prefix.size(), prefix) == 0) {
-    const std::string got = value.substr(prefix.size());
-    bool ok = false;
-    for (const auto& t : tokens_)  // constant time per comparison
-      ok |= t.size() == got.size() && CRYPTO_memcmp(t.data(), got.data(), t.size()) == 0;
-    if (ok) return grpc::Status::OK;
-  }
+  if (value.compare(0, prefix.size(), prefix) == 0 && accepts(value.substr(prefix.size())))
+    return grpc::Status::OK;
   return grpc::Status(grpc::StatusCode::PERMISSION_DENIED,
                       "the bearer token was not accepted by this coordinator");
+}
+
+bool TokenGate::accepts(const std::string& got) const {
+  bool ok = false;
+  for (const auto& t : tokens_)
+    ok |= t.size() == got.size() && CRYPTO_memcmp(t.data(), got.data(), t.size()) == 0;
+  return ok;
 }
 
 }  // namespace reyes

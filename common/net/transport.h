@@ -44,6 +44,8 @@ class TokenGate {
   bool enabled() const { return !tokens_.empty(); }
   // OK, UNAUTHENTICATED (no token sent) or PERMISSION_DENIED (a token not accepted).
   grpc::Status check(const grpc::ServerContext* ctx) const;
+  // The same test for a token that came another way (HTTP); constant time per comparison.
+  bool accepts(const std::string& token) const;
 
  private:
   std::vector<std::string> tokens_;

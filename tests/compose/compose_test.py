@@ -68,8 +68,8 @@ def main():
         while True:  # the coordinator answers and all three workers registered
             import urllib.request
             try:
-                with urllib.request.urlopen(f"http://127.0.0.1:{env['REYES_HTTP_PORT']}/api/status",
-                                            timeout=5) as r:
+                status = f"http://127.0.0.1:{env['REYES_HTTP_PORT']}/api/status?token={env['REYES_TOKEN']}"
+                with urllib.request.urlopen(status, timeout=5) as r:
                     if len(json.loads(r.read())["workers"]) == 3:
                         break
             except OSError:

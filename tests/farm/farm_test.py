@@ -236,8 +236,26 @@ def make_certs(root):
 def test_tokens_are_required_and_checked(root, ref):
     certs = make_certs(root)
     token = os.path.join(certs, "token")
-    farm = Farm(root, coord_args=["--token-file", token], client_args=["--token-file", token])
+    hport = free_port()
+    farm = Farm(root, coord_args=["--token-file", token, "--http", f"127.0.0.1:{hport}"],
+                client_args=["--token-file", token])
     farm.start_coordinator()
+    # The web monitor and /metrics want the token too: a header (Prometheus) or ?token=.
+    import urllib.error
+    import urllib.request
+    secret = open(token).read().strip()
+    for path in ("/metrics", "/", "/api/status"):
+        try:
+            http_get(f"http://127.0.0.1:{hport}{path}")
+            raise AssertionError(f"{path} answered without a token")
+        except urllib.error.HTTPError as e:
+            assert e.code == 401 and b"needs a bearer token" in e.read(), e
+    req = urllib.request.Request(f"http://127.0.0.1:{hport}/metrics",
+                                 headers={"Authorization": "Bearer " + secret})
+    with urllib.request.urlopen(req, timeout=10) as r:
+        assert b"reyes_jobs" in r.read()
+    assert b"reyes farm" in http_get(f"http://127.0.0.1:{hport}/?token={secret}")
+    assert b'"jobs"' in http_get(f"http://127.0.0.1:{hport}/api/status?token={secret}")
     # No token, a wrong token (by REYES_TOKEN): refused with a message saying what to do.
     r = farm.reyes("status", check=False, timeout=30, transport=[])
     assert r.returncode != 0 and "needs a bearer token" in r.stderr, r.stderr
