@@ -176,22 +176,7 @@ std::optional<std::string> Monitor::preview(const std::string& job, int frame, i
 }
 
 void Monitor::install(HttpServer& http, const TokenGate* tokens) const {
-  // Wraps a handler with the token check.
-  auto guarded = [tokens](HttpServer::Handler h) -> HttpServer::Handler {
-    return [tokens, h](const HttpRequest& r) {
-      if (tokens && tokens->enabled()) {
-        std::string token;
-        if (r.authorization.rfind("Bearer ", 0) == 0) token = r.authorization.substr(7);
-        if (auto it = r.params.find("token"); token.empty() && it != r.params.end())
-          token = it->second;
-        if (!tokens->accepts(token))
-          return HttpResponse{401, "text/plain; charset=utf-8",
-                              "this coordinator needs a bearer token: send \"Authorization: "
-                              "Bearer TOKEN\" or open /?token=TOKEN\n"};
-      }
-      return h(r);
-    };
-  };
+  auto guarded = [tokens](HttpServer::Handler h) { return with_token(tokens, std::move(h)); };
   http.route("/metrics", guarded([this](const HttpRequest&) {
                return HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8", metrics()};
              }));

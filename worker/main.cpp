@@ -55,11 +55,15 @@ int main(int argc, char** argv) {
   reyes::Worker worker(cfg);
   g_worker = &worker;
   reyes::HttpServer http;
+  reyes::TokenGate gate;
   if (!metrics_addr.empty()) {
-    http.route("/metrics", [&worker](const reyes::HttpRequest&) {
-      return reyes::HttpResponse{200, "text/plain; version=0.0.4; charset=utf-8",
-                                 reyes::worker_metrics(worker.stats(), worker.threads())};
-    });
+    // With a token, /metrics wants it too (the same one the worker sends the coordinator).
+    if (!cfg.transport.token.empty()) gate = reyes::TokenGate({cfg.transport.token});
+    http.route("/metrics", reyes::with_token(&gate, [&worker](const reyes::HttpRequest&) {
+                 return reyes::HttpResponse{
+                     200, "text/plain; version=0.0.4; charset=utf-8",
+                     reyes::worker_metrics(worker.stats(), worker.threads())};
+               }));
     std::string err;
     if (!http.start(metrics_addr, &err)) {
       spdlog::error("{}", err);

@@ -4,6 +4,8 @@
 
 #include <thread>
 
+#include "common/net/transport.h"
+
 namespace reyes {
 
 struct HttpServer::Impl {
@@ -66,6 +68,22 @@ void HttpServer::stop() {
   if (!impl_->thread.joinable()) return;
   impl_->server.stop();
   impl_->thread.join();
+}
+
+HttpServer::Handler with_token(const TokenGate* gate, HttpServer::Handler handler) {
+  return [gate, handler](const HttpRequest& r) {
+    if (gate && gate->enabled()) {
+      std::string token;
+      if (r.authorization.rfind("Bearer ", 0) == 0) token = r.authorization.substr(7);
+      if (auto it = r.params.find("token"); token.empty() && it != r.params.end())
+        token = it->second;
+      if (!gate->accepts(token))
+        return HttpResponse{401, "text/plain; charset=utf-8",
+                            "this server needs a bearer token: send \"Authorization: Bearer "
+                            "TOKEN\" or add ?token=TOKEN\n"};
+    }
+    return handler(r);
+  };
 }
 
 }  // namespace reyes

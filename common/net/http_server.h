@@ -37,4 +37,9 @@ class HttpServer {
   int port_ = 0;
 };
 
+class TokenGate;
+// `handler` behind a token check: with tokens in `gate`, a request must carry one as
+// "Authorization: Bearer T" (a Prometheus scrape) or "?token=T" (a browser); else 401.
+HttpServer::Handler with_token(const TokenGate* gate, HttpServer::Handler handler);
+
 }  // namespace reyes

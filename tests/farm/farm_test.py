@@ -270,8 +270,15 @@ def test_tokens_are_required_and_checked(root, ref):
     assert w.wait(timeout=30) == 4, "a worker without a token must be refused"
     log = open(os.path.join(root, "worker-nokey.log")).read()
     assert "needs a bearer token" in log, log
-    farm.start_worker("a", threads=2, extra=["--token-file", token])
+    wport = free_port()
+    farm.start_worker("a", threads=2, extra=["--token-file", token, "--metrics", f"127.0.0.1:{wport}"])
     submit_and_compare(farm, root, ref, "farm with tokens")
+    try:  # the worker's /metrics wants its token as well
+        http_get(f"http://127.0.0.1:{wport}/metrics")
+        raise AssertionError("worker /metrics answered without a token")
+    except urllib.error.HTTPError as e:
+        assert e.code == 401, e
+    assert b"reyes_worker_buckets_total" in http_get(f"http://127.0.0.1:{wport}/metrics?token={secret}")
 
 
 def test_tls_and_mutual_tls(root, ref):
