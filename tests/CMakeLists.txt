@@ -17,6 +17,7 @@ set(REYES_UNIT_TESTS
   motion_dof_test
   stiff_scenes_test
   image_compare_test
+  fuzz_regressions_test
 )
 include(GoogleTest)
 foreach(t ${REYES_UNIT_TESTS})
