@@ -260,6 +260,7 @@ void SceneBuilder::FrameEnd(const RibRequest& req) {
 void SceneBuilder::WorldBegin(const RibRequest& req) {
   if (st_->in_world) throw SceneError(req.loc, req.name, "nested WorldBegin");
   st_->in_world = true;
+  st_->world_begin = req.loc;
   st_->camera_from_world = st_->top().ctm;
   st_->camera_from_world_keys = st_->top().ctm_keys;  // a moving camera
   st_->camera_times = st_->top().ctm_times;

@@ -281,9 +281,10 @@ void SceneBuilder::parse_text(const std::string& text, const std::string& name) 
 
 BuildResult SceneBuilder::finish() {
   if (st_->in_world) {
-    SourceLoc loc{
-        st_->file_stack.empty() ? std::string("<input>") : st_->file_stack.back().string(), 0};
-    diag_.warn("missing WorldEnd at end of input; rendering the open frame");
+    const SourceLoc& loc = st_->world_begin;
+    diag_.warn(loc.str() +
+               ": WorldBegin: no WorldEnd before the end of the input; rendering the "
+               "open frame");
     emit_frame(loc);
   }
   BuildResult out = std::move(st_->result);

@@ -30,6 +30,7 @@ struct SceneBuilder::State {
   std::map<std::string, Mat4> coordsys;
   Mat4 camera_from_world{1.0};
   bool in_world = false;
+  SourceLoc world_begin;  // where the open WorldBegin is, for "missing WorldEnd"
   int frame_number = 0;
 
   std::vector<LightShader> lights;
