@@ -27,9 +27,6 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
-THEORY_SLOPE = -0.75  # stratified sampling over the pixel area, error dominated by edges
-
-
 def theory_slope(scene):
     """RMSE slope of stratified sampling at edges in the scene's sample dimensions."""
     text = scene.read_text(errors="replace")
@@ -78,7 +75,8 @@ def slope(xs, ys):
     return sum((p[0] - mx) * (p[1] - my) for p in pts) / sxx if sxx > 0 else float("nan")
 
 
-def plot(rows, scenes, out_dir, cfg):
+def plot(rows, scenes, out_dir, cfg, theory):
+    """theory: scene -> (stratified slope at edges, sample dimensions), drawn beside the data."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -102,8 +100,9 @@ def plot(rows, scenes, out_dir, cfg):
                 if pts:
                     x0, y0 = pts[0]["spp"], pts[0]["rmse"]
                     xs = [r["spp"] for r in pts]
-                    ax.loglog(xs, [y0 * (x / x0) ** THEORY_SLOPE for x in xs], "k--", lw=0.8,
-                              label="N^-0.75")
+                    k = theory[scene][0]
+                    ax.loglog(xs, [y0 * (x / x0) ** k for x in xs], "k--", lw=0.8,
+                              label=f"theory N^{k:.3g}")
             ax.set_title(scene, fontsize=9)
             ax.set_xlabel("render seconds" if kind == "time" else "samples per pixel", fontsize=8)
             ax.set_ylabel("RMSE", fontsize=8)
@@ -213,7 +212,7 @@ def report(rows, scene_files, out_dir, cfg, stamp, threads, plots):
     (out_dir / "results.md").write_text("\n".join(md) + "\n")
     (out_dir / "slopes.json").write_text(json.dumps(slopes, indent=1) + "\n")
     if plots:
-        plot(rows, scenes, out_dir, cfg)
+        plot(rows, scenes, out_dir, cfg, theory)
     for s in scenes:
         print(f"{s}: convergence slope {slopes[s]:.2f} (stratified theory at edges "
               f"{theory[s][0]:.3f}, {theory[s][1]} dimensions)")
