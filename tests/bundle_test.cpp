@@ -1,6 +1,7 @@
 // Bundles are a closed world: safe paths, verified blobs, archives followed; tiles round-trip.
 #include <gtest/gtest.h>
 
+#include <climits>
 #include <filesystem>
 #include <fstream>
 
@@ -156,6 +157,146 @@ TEST(TileCodec, RoundTripAndCorruption) {
   EXPECT_FALSE(decode_tile(bytes.substr(0, bytes.size() - 1), 100, &err));
   EXPECT_FALSE(decode_tile(bytes, 2, &err));  // over the pixel limit
   EXPECT_FALSE(decode_tile("garbage", 100, &err));
+}
+
+// ---- Streaming blobs and declared sizes (issue 14, items 5 and 6) ------------------------
+
+// The process's resident set in bytes (VmRSS), to check that streaming holds one chunk.
+long long resident_bytes() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmRSS:", 0) == 0) return std::stoll(line.substr(6)) * 1024;
+  return -1;
+}
+
+size_t files_in(const std::filesystem::path& dir) {
+  size_t n = 0;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) n += e.is_regular_file(ec);
+  return n;
+}
+
+TEST(Sha256, IncrementalMatchesOneShot) {
+  Sha256 h;
+  h.update("a");
+  h.update("");
+  h.update("bc");
+  EXPECT_EQ(h.hex(), sha256_hex("abc"));
+}
+
+// 64 MiB in 1 MiB chunks: written and read back with memory bounded by a few chunks.
+TEST(BlobWriter, StreamsInBoundedMemory) {
+  TempDir t;
+  BlobStore store(t.p / "blobs");
+  constexpr int kChunks = 64;
+  std::string chunk(BlobStore::kChunkBytes, 'x');
+  Sha256 expect;
+  for (int i = 0; i < kChunks; ++i) {
+    chunk[0] = static_cast<char>(i);
+    expect.update(chunk);
+  }
+  const std::string digest = expect.hex();
+  const long long rss0 = resident_bytes();
+  long long peak = rss0;
+  auto w = store.begin_put(digest, 1LL << 30);
+  ASSERT_TRUE(w->ok()) << w->message();
+  for (int i = 0; i < kChunks; ++i) {
+    chunk[0] = static_cast<char>(i);
+    ASSERT_TRUE(w->write(chunk)) << w->message();
+    peak = std::max(peak, resident_bytes());
+  }
+  EXPECT_EQ(w->bytes(), kChunks * (long long)BlobStore::kChunkBytes);
+  ASSERT_TRUE(w->commit()) << w->message();
+  EXPECT_LT(peak - rss0, 8LL << 20) << "the writer holds more than a chunk";
+  EXPECT_EQ(store.size_of(digest), kChunks * (long long)BlobStore::kChunkBytes);
+  EXPECT_EQ(files_in(t.p / "blobs/.incoming"), 0u);
+  Sha256 back;
+  int chunks = 0;
+  bool saw_last = false;
+  auto r = store.read_chunks(digest, [&](std::string_view c, bool last) {
+    EXPECT_LE(c.size(), BlobStore::kChunkBytes);
+    back.update(c);
+    ++chunks;
+    saw_last = last;
+    peak = std::max(peak, resident_bytes());
+    return true;
+  });
+  EXPECT_EQ(r, ReadResult::Ok);
+  EXPECT_EQ(chunks, kChunks);
+  EXPECT_TRUE(saw_last);
+  EXPECT_EQ(back.hex(), digest);
+  EXPECT_LT(peak - rss0, 8LL << 20) << "reading holds more than a chunk";
+}
+
+TEST(BlobWriter, BadDigestLeavesNoFile) {
+  TempDir t;
+  BlobStore store(t.p / "blobs");
+  const std::string digest = sha256_hex("right");
+  auto w = store.begin_put(digest);
+  ASSERT_TRUE(w->write("wrong"));
+  EXPECT_FALSE(w->commit());
+  EXPECT_EQ(w->error(), WriteError::BadDigest);
+  EXPECT_NE(w->message().find("does not match"), std::string::npos);
+  EXPECT_FALSE(store.has(digest));
+  EXPECT_EQ(files_in(t.p / "blobs"), 0u);
+  EXPECT_EQ(files_in(t.p / "blobs/.incoming"), 0u);
+  EXPECT_FALSE(store.begin_put("../../etc/passwd")->ok());
+}
+
+TEST(BlobWriter, AbandonedWriterLeavesNoTempFile) {
+  TempDir t;
+  BlobStore store(t.p / "blobs");
+  const std::string digest = sha256_hex("abcdef");
+  {
+    auto w = store.begin_put(digest);
+    ASSERT_TRUE(w->write("abc"));
+    EXPECT_EQ(files_in(t.p / "blobs/.incoming"), 1u);
+  }  // the stream ended without its last chunk
+  EXPECT_EQ(files_in(t.p / "blobs/.incoming"), 0u);
+  EXPECT_FALSE(store.has(digest));
+}
+
+TEST(BlobWriter, CountsReceivedBytesAgainstTheLimit) {
+  TempDir t;
+  BlobStore store(t.p / "blobs");
+  auto w = store.begin_put(sha256_hex(std::string(11, 'a')), 10);
+  EXPECT_TRUE(w->write(std::string(6, 'a')));
+  EXPECT_FALSE(w->write(std::string(5, 'a')));
+  EXPECT_EQ(w->error(), WriteError::TooBig);
+  EXPECT_NE(w->message().find("exceeds the limit of 10 bytes"), std::string::npos);
+  EXPECT_FALSE(w->commit());
+  EXPECT_EQ(files_in(t.p / "blobs/.incoming"), 0u);
+}
+
+TEST(Manifest, DeclaredSizesCannotOverflowTheLimit) {
+  const std::string d = sha256_hex("x");
+  Manifest huge{"a.rib", {}};
+  for (int i = 0; i < 4; ++i) huge.files.push_back({"f" + std::to_string(i) + ".rib", d, 1LL << 62});
+  huge.files[0].path = "a.rib";  // 4 x 2^62 wraps to 0 in 64 bits
+  EXPECT_NE(validate_manifest(huge, 4LL << 30, 100).find("limit"), std::string::npos);
+  Manifest max{"a.rib", {{"a.rib", d, LLONG_MAX}, {"b.rib", d, LLONG_MAX}}};
+  EXPECT_NE(validate_manifest(max, LLONG_MAX, 100).find("limit"), std::string::npos);
+  Manifest negative{"a.rib", {{"a.rib", d, -5}}};
+  EXPECT_NE(validate_manifest(negative, 100, 100).find("bad size"), std::string::npos);
+}
+
+TEST(Manifest, DeclaredSizesMustMatchTheReceivedBlobs) {
+  TempDir t;
+  BlobStore store(t.p / "blobs");
+  std::string err;
+  const std::string body(1000, 'b');
+  ASSERT_TRUE(store.put(sha256_hex(body), body, &err));
+  auto real = [&](const std::string& d) { return store.size_of(d); };
+  Manifest honest{"a.rib", {{"a.rib", sha256_hex(body), 1000}}};
+  EXPECT_EQ(check_received_sizes(honest, real, 4096), "");
+  Manifest zero{"a.rib", {{"a.rib", sha256_hex(body), 0}}};
+  ASSERT_EQ(validate_manifest(zero, 4096, 10), "");  // passes the declared-size check ...
+  EXPECT_NE(check_received_sizes(zero, real, 4096).find("declared as 0 bytes but its blob holds 1000"),
+            std::string::npos);  // ... but not the received one
+  EXPECT_NE(check_received_sizes(honest, real, 999).find("limit"), std::string::npos);
+  Manifest absent{"a.rib", {{"a.rib", sha256_hex("nope"), 4}}};
+  EXPECT_NE(check_received_sizes(absent, real, 4096).find("not uploaded"), std::string::npos);
 }
 
 }  // namespace

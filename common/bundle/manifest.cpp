@@ -59,6 +59,19 @@ bool is_safe_bundle_path(const std::string& p) {
   return true;
 }
 
+namespace {
+// Adds size to *total unless the sum would pass limit (checked before adding, so it cannot
+// overflow whatever the sizes are); false when it would.
+bool add_within(long long* total, long long size, long long limit) {
+  if (size > limit - *total) return false;
+  *total += size;
+  return true;
+}
+std::string over_limit(long long limit) {
+  return "bundle holds more bytes than the limit of " + std::to_string(limit);
+}
+}  // namespace
+
 std::string validate_manifest(const Manifest& m, long long max_total_bytes, size_t max_files) {
   if (m.files.size() > max_files)
     return "bundle has " + std::to_string(m.files.size()) + " files, over the limit of " +
@@ -70,12 +83,23 @@ std::string validate_manifest(const Manifest& m, long long max_total_bytes, size
     if (!is_sha256_hex(f.digest)) return "bad digest for \"" + f.path + "\"";
     if (f.size < 0) return "bad size for \"" + f.path + "\"";
     if (!paths.insert(f.path).second) return "duplicate path in bundle: \"" + f.path + "\"";
-    total += f.size;
+    if (!add_within(&total, f.size, max_total_bytes)) return over_limit(max_total_bytes);
   }
-  if (total > max_total_bytes)
-    return "bundle holds " + std::to_string(total) + " bytes, over the limit of " +
-           std::to_string(max_total_bytes);
   if (!paths.count(m.scene)) return "the scene \"" + m.scene + "\" is not in the bundle";
+  return "";
+}
+
+std::string check_received_sizes(const Manifest& m, const StoredSize& stored_size,
+                                 long long max_total_bytes) {
+  long long total = 0;
+  for (const auto& f : m.files) {
+    long long real = stored_size(f.digest);
+    if (real < 0) return "blob for \"" + f.path + "\" was not uploaded";
+    if (real != f.size)
+      return "\"" + f.path + "\" is declared as " + std::to_string(f.size) +
+             " bytes but its blob holds " + std::to_string(real);
+    if (!add_within(&total, real, max_total_bytes)) return over_limit(max_total_bytes);
+  }
   return "";
 }
 

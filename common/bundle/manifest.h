@@ -1,6 +1,7 @@
 #pragma once
 // A bundle: the scene file and every file it references, each named by a relative path
 // and its SHA-256. Paths are checked so a bundle stays a closed world.
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,15 @@ struct Manifest {
 // A safe relative path: not empty, not absolute, no "..", ".", empty components or NUL.
 bool is_safe_bundle_path(const std::string& path);
 // Checks every path and digest and that the scene is in the bundle; returns an error text or "".
+// Sizes are declared by the client: negative ones are refused, and their sum is checked
+// against the limit without overflowing.
 std::string validate_manifest(const Manifest& m, long long max_total_bytes, size_t max_files);
+
+// The size in bytes of a stored blob, or -1 when it is not stored.
+using StoredSize = std::function<long long(const std::string& digest)>;
+// Checks the declared sizes against the blobs really received: each file's declared size
+// must be its blob's, and the real total must stay within the limit. "" or an error text.
+std::string check_received_sizes(const Manifest& m, const StoredSize& stored_size,
+                                 long long max_total_bytes);
 
 }  // namespace reyes
