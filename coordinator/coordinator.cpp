@@ -8,6 +8,7 @@
 #include "common/bundle/blob_store.h"
 #include "common/core/sha256.h"
 #include "coordinator/coordinator_service.h"
+#include "coordinator/data_dir_guard.h"
 #include "coordinator/frame_writer.h"
 #include "coordinator/scene_analysis.h"
 
@@ -32,6 +33,7 @@ bool Coordinator::start(std::string* error) {
     return false;
   }
   blobs_ = std::make_unique<BlobStore>(cfg_.data_dir / "blobs");
+  guard_ = std::make_unique<DataDirGuard>(cfg_.data_dir, cfg_.min_free_bytes, store_.get());
   manager_ = std::make_unique<JobManager>(cfg_.scheduler, store_.get(), wall_now, cfg_.version);
   // Resume what a previous run left: finished buckets keep their tiles.
   for (const auto& stored : store_->load_all()) {
@@ -51,8 +53,9 @@ bool Coordinator::start(std::string* error) {
     if (!job_finished(stored.job.state)) spdlog::info("event=job_resumed job={}", stored.job.id);
   }
   farm_ = std::make_unique<FarmServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &stopping_,
-                                            &counters_);
-  workers_ = std::make_unique<WorkersServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &counters_);
+                                            &counters_, guard_.get());
+  workers_ = std::make_unique<WorkersServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &counters_,
+                                                  guard_.get());
   if (!cfg_.http_listen.empty()) {
     monitor_ = std::make_unique<Monitor>(manager_.get(), &counters_, cfg_.data_dir);
     http_ = std::make_unique<HttpServer>();
@@ -91,18 +94,24 @@ bool Coordinator::start(std::string* error) {
 void Coordinator::background_loop() {
   while (!stopping_.load()) {
     manager_->expire();
+    // Frames wait while the data dir is full; asking also retries the store's writes.
+    const bool room = guard_->refusal().empty();
     for (const auto& [job_id, frame] : manager_->frames_to_write()) {
       auto job = manager_->job(job_id);
-      if (!job) continue;
+      if (!job || !room) continue;
       try {
         auto names = write_frame(cfg_.data_dir, *job, frame);
         manager_->frame_written(job_id, frame, names);
         spdlog::info("event=frame_written job={} frame={}", job_id, job->frames[frame].spec.number);
       } catch (const std::exception& e) {
+        if (std::string full = guard_->refusal(); !full.empty()) {
+          spdlog::warn("event=frame_write_deferred job={} frame={} reason=\"{}\"", job_id, frame,
+                       full);
+          continue;  // tried again once there is room
+        }
         spdlog::error("event=frame_write_failed job={} frame={} error=\"{}\"", job_id, frame,
                       e.what());
-        manager_->fail("", "", job_id, frame, {}, true,
-                       std::string("cannot write the frame: ") + e.what());
+        manager_->fail_job(job_id, std::string("cannot write the frame: ") + e.what());
       }
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

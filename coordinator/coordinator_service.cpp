@@ -9,7 +9,10 @@
 
 #include "common/core/sha256.h"
 #include "common/image/tile_codec.h"
+#include "common/net/names.h"
+#include "coordinator/client_text.h"
 #include "coordinator/frame_writer.h"
+#include "coordinator/job_pages.h"
 #include "coordinator/scene_analysis.h"
 
 namespace reyes {
@@ -24,27 +27,44 @@ double wall_now() {
 v1::JobState to_proto(JobState s) { return static_cast<v1::JobState>(static_cast<int>(s)); }
 }  // namespace
 
-std::vector<std::string> split_chunks(const std::string& data) {
-  constexpr size_t kChunk = 1 << 20;
-  std::vector<std::string> out;
-  for (size_t off = 0; off < data.size(); off += kChunk) out.push_back(data.substr(off, kChunk));
-  if (out.empty()) out.emplace_back();
-  return out;
+namespace {
+// Sends what `read` reads (a blob or a file, chunk by chunk: one chunk in memory) as
+// messages; `name_first` names the first one. Stopped: the client went away.
+template <class Chunk, class Writer, class Namer, class Read>
+ReadResult stream_chunks(Writer* writer, Namer name_first, Read read,
+                         std::atomic<long long>* sent) {
+  bool first = true;
+  return read([&](std::string_view data, bool last) {
+    Chunk c;
+    if (first) name_first(c);
+    first = false;
+    c.set_data(std::string(data));
+    c.set_last(last);
+    *sent += static_cast<long long>(data.size());
+    return writer->Write(c);
+  });
 }
 
-namespace {
-// Streams one named blob or file as chunks; `name_first` names the first chunk.
-template <class Chunk, class Writer, class Namer>
-bool stream_chunks(Writer* writer, const std::string& data, Namer name_first) {
-  auto chunks = split_chunks(data);
-  for (size_t i = 0; i < chunks.size(); ++i) {
-    Chunk c;
-    if (i == 0) name_first(c);
-    c.set_data(chunks[i]);
-    c.set_last(i + 1 == chunks.size());
-    if (!writer->Write(c)) return false;
+// OK when the data dir has room for new work (no guard: always); else RESOURCE_EXHAUSTED.
+Status check_room(const DataDirGuard* guard, const std::filesystem::path& data_dir) {
+  std::string full = guard ? guard->refusal() : "";
+  if (full.empty()) return Status::OK;
+  return Status(StatusCode::RESOURCE_EXHAUSTED, without_data_dir(full, data_dir));
+}
+
+// A failed streamed upload as a status: a full disk is RESOURCE_EXHAUSTED "data dir full".
+Status upload_status(const BlobStore::Writer& w, const std::filesystem::path& data_dir) {
+  std::string m = without_data_dir(w.message(), data_dir);
+  switch (w.error()) {
+    case WriteError::TooBig:
+      return Status(StatusCode::RESOURCE_EXHAUSTED, m);
+    case WriteError::DiskFull:
+      return Status(StatusCode::RESOURCE_EXHAUSTED, data_dir_full(m));
+    case WriteError::Io:
+      return Status(StatusCode::INTERNAL, m);
+    default:
+      return Status(StatusCode::INVALID_ARGUMENT, m);
   }
-  return true;
 }
 }  // namespace
 
@@ -109,36 +129,56 @@ Status FarmServiceImpl::PutBlobs(grpc::ServerContext* ctx,
                                  grpc::ServerReader<v1::BlobChunk>* reader,
                                  v1::PutBlobsResponse* resp) {
   if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
+  if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;
+  // Each blob streams to a temp file as it comes (one chunk in memory); a blob the stream
+  // leaves unfinished is dropped with its temp file.
   v1::BlobChunk chunk;
-  std::string digest, data;
+  std::unique_ptr<BlobStore::Writer> blob;
   int stored = 0;
   while (reader->Read(&chunk)) {
-    if (!chunk.digest().empty()) {
-      digest = chunk.digest();
-      data.clear();
-    }
-    if (digest.empty()) return Status(StatusCode::INVALID_ARGUMENT, "blob chunk without a digest");
-    data += chunk.data();
-    if (static_cast<long long>(data.size()) > cfg_->max_blob_bytes)
-      return Status(StatusCode::RESOURCE_EXHAUSTED, "blob " + digest + " exceeds the limit of " +
-                                                        std::to_string(cfg_->max_blob_bytes) +
-                                                        " bytes");
-    if (chunk.last()) {
-      std::string err;
-      if (!blobs_->put(digest, data, &err)) return Status(StatusCode::INVALID_ARGUMENT, err);
-      counters_->blob_bytes_in += static_cast<long long>(data.size());
-      ++stored;
-      digest.clear();
-      data.clear();
-    }
+    if (!chunk.digest().empty()) blob = blobs_->begin_put(chunk.digest(), cfg_->max_blob_bytes);
+    if (!blob) return Status(StatusCode::INVALID_ARGUMENT, "blob chunk without a digest");
+    if (!blob->write(chunk.data())) return upload_status(*blob, cfg_->data_dir);
+    if (!chunk.last()) continue;
+    if (!blob->commit()) return upload_status(*blob, cfg_->data_dir);
+    counters_->blob_bytes_in += blob->bytes();
+    ++stored;
+    blob.reset();
   }
   resp->set_stored(stored);
   return Status::OK;
 }
 
+namespace {
+// A submission's job name and output override, checked at the edge; "" when they are fine.
+std::string check_submit_names(const v1::SubmitJobRequest& req) {
+  if (auto bad = check_name("job name", req.name(), kMaxJobNameBytes); !bad.empty()) return bad;
+  const std::string& o = req.output_override();
+  if (auto bad = check_name("output name", o, kMaxPathBytes); !bad.empty()) return bad;
+  std::string file = std::filesystem::path(o).filename().string();
+  if (!o.empty() && (file.empty() || file == "." || file == ".."))
+    return "bad output name \"" + log_escape(o) + "\"";
+  return check_name("output file name", file, kMaxOutputNameBytes);
+}
+
+// The scene's Display names, held to the same rules as output names; "" when fine.
+std::string check_display_names(const std::vector<FrameSpec>& frames) {
+  for (const FrameSpec& f : frames)
+    for (const DisplaySpec& d : f.options.displays) {
+      if (auto bad = check_name("Display name", d.name, kMaxPathBytes); !bad.empty()) return bad;
+      std::string file = std::filesystem::path(d.name).filename().string();
+      if (auto bad = check_name("Display file name", file, kMaxOutputNameBytes); !bad.empty())
+        return bad;
+    }
+  return "";
+}
+}  // namespace
+
 Status FarmServiceImpl::SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobRequest* req,
                                   v1::SubmitJobResponse* resp) {
   if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
+  if (std::string bad = check_submit_names(*req); !bad.empty())
+    return Status(StatusCode::INVALID_ARGUMENT, bad);
   Manifest m = from_proto(req->manifest());
   std::string bad = validate_manifest(m, cfg_->max_bundle_bytes, cfg_->max_bundle_files);
   if (!bad.empty()) return Status(StatusCode::INVALID_ARGUMENT, bad);
@@ -146,10 +186,21 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobR
     if (!blobs_->has(f.digest))
       return Status(StatusCode::FAILED_PRECONDITION,
                     "blob for \"" + f.path + "\" was not uploaded");
+  // Declared sizes are the client's word: hold them to the bytes really received.
+  bad = check_received_sizes(
+      m, [&](const std::string& d) { return blobs_->size_of(d); }, cfg_->max_bundle_bytes);
+  if (!bad.empty()) return Status(StatusCode::INVALID_ARGUMENT, bad);
   if (req->bucket_size() < 0 || req->bucket_size() > 4096)
     return Status(StatusCode::INVALID_ARGUMENT, "bucket size must be in [0, 4096]");
+  if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;
   std::string key = sha256_hex(m.serialize()).substr(0, 24);
   SceneAnalysis a = analyze_bundle(m, *blobs_, cfg_->data_dir / "scenes" / key);
+  // A bundle that could not be unpacked for lack of space is no scene error.
+  if (!a.error.empty())
+    if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;
+  a.error = without_data_dir(a.error, cfg_->data_dir);
+  if (std::string bad = check_display_names(a.frames); !bad.empty())
+    return Status(StatusCode::INVALID_ARGUMENT, bad);
   std::string name = req->name().empty() ? m.scene : req->name();
   std::string override_name = std::filesystem::path(req->output_override()).filename().string();
   if (!req->output_override().empty() && (override_name.empty() || override_name == ".."))
@@ -157,7 +208,8 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobR
                   "bad output name \"" + req->output_override() + "\"");
   std::string id = jobs_->submit(name, req->priority(), m, req->bucket_size(), std::move(a.frames),
                                  a.error, override_name);
-  spdlog::info("event=job_submitted job={} name=\"{}\" scene_error={}", id, name, !a.error.empty());
+  spdlog::info("event=job_submitted job={} name=\"{}\" scene_error={}", id, log_escape(name),
+               !a.error.empty());
   resp->set_job_id(id);
   return Status::OK;
 }
@@ -176,6 +228,7 @@ Status FarmServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobReq
       bool finished = false;
       if (!jobs_->with_job(req->job_id(), [&](const JobRec& j, int busy) {
             to_proto(j, busy, wall_now(), &st);
+            st.set_error(without_data_dir(st.error(), cfg_->data_dir));
             finished = job_finished(j.state);
           }))
         return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
@@ -189,11 +242,27 @@ Status FarmServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobReq
   return Status(StatusCode::UNAVAILABLE, "coordinator is shutting down");
 }
 
-Status FarmServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest*,
+Status FarmServiceImpl::ListJobs(grpc::ServerContext* ctx, const v1::ListJobsRequest* req,
                                  v1::ListJobsResponse* resp) {
   if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
-  for (const auto& j : jobs_->jobs())
-    to_proto(j, jobs_->workers_busy(j.id), wall_now(), resp->add_jobs());
+  long long after = 0;
+  if (!parse_job_page_token(req->page_token(), &after))
+    return Status(StatusCode::INVALID_ARGUMENT, "bad page token");
+  const int limit = job_page_size(req->page_size());
+  const std::vector<JobRec> all = jobs_->jobs();
+  size_t bytes = 0;
+  long long last = after;
+  for (const JobRec* j : jobs_after(all, after, limit)) {
+    if (resp->jobs_size() >= limit || bytes > kMaxJobPageBytes) {
+      resp->set_next_page_token(job_page_token(last));
+      break;
+    }
+    auto* js = resp->add_jobs();
+    to_proto(*j, jobs_->workers_busy(j->id), wall_now(), js);
+    js->set_error(without_data_dir(js->error(), cfg_->data_dir));
+    bytes += js->ByteSizeLong();
+    last = j->seq;
+  }
   return Status::OK;
 }
 
@@ -203,6 +272,7 @@ Status FarmServiceImpl::GetJob(grpc::ServerContext* ctx, const v1::GetJobRequest
   if (!jobs_->with_job(req->job_id(),
                        [&](const JobRec& j, int busy) { to_proto(j, busy, wall_now(), resp); }))
     return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
+  resp->set_error(without_data_dir(resp->error(), cfg_->data_dir));
   return Status::OK;
 }
 
@@ -223,15 +293,18 @@ Status FarmServiceImpl::FetchOutput(grpc::ServerContext* ctx, const v1::FetchOut
   if (j->state != JobState::Done)
     return Status(StatusCode::FAILED_PRECONDITION, std::string("job is ") +
                                                        job_state_name(j->state) +
-                                                       (j->error.empty() ? "" : ": " + j->error));
+                                                       (j->error.empty() ? "" : ": ") +
+                                                       without_data_dir(j->error, cfg_->data_dir));
   for (const auto& f : j->frames)
     for (const auto& name : f.outputs) {
-      auto data = read_whole_file(output_dir(cfg_->data_dir, j->id) / name);
-      if (!data) return Status(StatusCode::DATA_LOSS, "output " + name + " is missing");
-      counters_->output_bytes_out += static_cast<long long>(data->size());
-      if (!stream_chunks<v1::OutputChunk>(writer, *data,
-                                          [&](v1::OutputChunk& c) { c.set_name(name); }))
-        return Status::OK;
+      const auto path = output_dir(cfg_->data_dir, j->id) / name;
+      ReadResult r = stream_chunks<v1::OutputChunk>(
+          writer, [&](v1::OutputChunk& c) { c.set_name(name); },
+          [&](const ChunkFn& fn) { return read_file_chunks(path, BlobStore::kChunkBytes, fn); },
+          &counters_->output_bytes_out);
+      if (r == ReadResult::Missing)
+        return Status(StatusCode::DATA_LOSS, "output " + name + " is missing");
+      if (r == ReadResult::Stopped) return Status::OK;  // the client went away
     }
   return Status::OK;
 }
@@ -242,10 +315,13 @@ Status WorkersServiceImpl::RegisterWorker(grpc::ServerContext* ctx,
                                           const v1::RegisterWorkerRequest* req,
                                           v1::RegisterWorkerResponse* resp) {
   if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
-  std::string err;
-  std::string id = jobs_->register_worker(req->name(), req->version(), req->cores(), &err);
+  std::string err = check_name("worker name", req->name(), kMaxWorkerNameBytes);
+  if (err.empty()) err = check_name("worker version", req->version(), kMaxWorkerNameBytes);
+  std::string id;
+  if (err.empty()) id = jobs_->register_worker(req->name(), req->version(), req->cores(), &err);
   if (id.empty()) {
-    spdlog::warn("event=worker_refused name=\"{}\" reason=\"{}\"", req->name(), err);
+    spdlog::warn("event=worker_refused name=\"{}\" reason=\"{}\"", log_escape(req->name()),
+                 log_escape(err, 400));
     return Status(StatusCode::FAILED_PRECONDITION, err);
   }
   resp->set_worker_id(id);
@@ -296,36 +372,68 @@ Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext* ctx,
                                           const v1::CompleteBucketRequest* req,
                                           v1::CompleteBucketResponse* resp) {
   if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
-  if (sha256_hex(req->tile()) != req->tile_digest())
+  return accept_tile(*req, resp);
+}
+
+Status WorkersServiceImpl::CompleteBuckets(grpc::ServerContext* ctx,
+                                           const v1::CompleteBucketsRequest* req,
+                                           v1::CompleteBucketsResponse* resp) {
+  if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
+  for (const auto& tile : req->tiles()) {
+    auto* r = resp->add_results();
+    Status st = accept_tile(tile, r);
+    if (st.ok()) continue;
+    r->set_accepted(false);
+    r->set_reason(st.error_message());
+    // Not stored for now (no space, an I/O error): the worker keeps it and sends it again.
+    r->set_retry(st.error_code() == StatusCode::RESOURCE_EXHAUSTED ||
+                 st.error_code() == StatusCode::INTERNAL ||
+                 st.error_code() == StatusCode::UNAVAILABLE);
+  }
+  return Status::OK;
+}
+
+Status WorkersServiceImpl::accept_tile(const v1::CompleteBucketRequest& req,
+                                       v1::CompleteBucketResponse* resp) {
+  if (sha256_hex(req.tile()) != req.tile_digest())
     return Status(StatusCode::INVALID_ARGUMENT, "tile does not match its digest");
-  auto found = jobs_->bucket_rect(req->job_id(), req->frame(), req->bucket());
+  auto found = jobs_->bucket_rect(req.job_id(), req.frame(), req.bucket());
   if (!found) return Status(StatusCode::NOT_FOUND, "no such job or bucket");
+  // Nothing is stored for a worker that holds no lease of this bucket.
+  if (!jobs_->may_deliver(req.worker_id(), req.lease_id(), req.job_id(), req.frame(),
+                          req.bucket()))
+    return Status(StatusCode::PERMISSION_DENIED, "this worker holds no lease of this bucket");
   const PixelRect rect = *found;
   std::string err;
-  auto tile = decode_tile(req->tile(), size_t(rect.width()) * rect.height(), &err);
+  auto tile = decode_tile(req.tile(), size_t(rect.width()) * rect.height(), &err);
   if (!tile) return Status(StatusCode::INVALID_ARGUMENT, "bad tile: " + err);
   if (!(tile->rect == rect))
     return Status(StatusCode::INVALID_ARGUMENT, "tile rectangle does not match the bucket");
-  // Durable before acknowledged.
-  auto path =
-      tile_path(cfg_->data_dir, req->job_id(), req->frame(), req->bucket(), req->tile_digest());
+  // Durable before acknowledged. No room: refused before it is recorded, so the bucket
+  // stays the worker's (its lease holds) and no attempt is counted; the worker sends again.
+  if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;
+  auto path = tile_path(cfg_->data_dir, req.job_id(), req.frame(), req.bucket(), req.tile_digest());
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec) && !write_file_durably(path, req->tile(), cfg_->fsync))
-    return Status(StatusCode::INTERNAL, "cannot store tile");
-  CompleteResult r = jobs_->complete(req->worker_id(), req->lease_id(), req->job_id(), req->frame(),
-                                     req->bucket(), req->tile_digest(), req->grids_shaded_again());
-  counters_->tile_bytes_in += static_cast<long long>(req->tile().size());
+  int write_errno = 0;
+  if (!std::filesystem::exists(path, ec) &&
+      !write_file_durably(path, req.tile(), cfg_->fsync, &write_errno))
+    return is_disk_full_errno(write_errno)
+               ? Status(StatusCode::RESOURCE_EXHAUSTED, data_dir_full("cannot store the tile"))
+               : Status(StatusCode::INTERNAL, "cannot store tile");
+  CompleteResult r = jobs_->complete(req.worker_id(), req.lease_id(), req.job_id(), req.frame(),
+                                     req.bucket(), req.tile_digest(), req.grids_shaded_again());
+  counters_->tile_bytes_in += static_cast<long long>(req.tile().size());
   if (r.accepted) {
     ++counters_->buckets_accepted;
-    if (req->render_seconds() > 0) counters_->bucket_seconds.observe(req->render_seconds());
+    if (req.render_seconds() > 0) counters_->bucket_seconds.observe(req.render_seconds());
   } else {
     ++counters_->buckets_rejected;
   }
   spdlog::debug(
       "event=bucket_complete job={} frame={} bucket={} worker={} seconds={:.4f} "
       "accepted={} reason=\"{}\"",
-      req->job_id(), req->frame(), req->bucket(), req->worker_id(), req->render_seconds(),
-      r.accepted, r.reason);
+      req.job_id(), req.frame(), req.bucket(), req.worker_id(), req.render_seconds(), r.accepted,
+      r.reason);
   resp->set_accepted(r.accepted);
   resp->set_reason(r.reason);
   return Status::OK;
@@ -335,8 +443,13 @@ Status WorkersServiceImpl::FailBucket(grpc::ServerContext* ctx, const v1::FailBu
                                       v1::FailBucketResponse*) {
   if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   std::vector<int> buckets(req->buckets().begin(), req->buckets().end());
-  jobs_->fail(req->worker_id(), req->lease_id(), req->job_id(), req->frame(), buckets,
-              req->kind() == v1::FAILURE_SCENE, req->message());
+  std::string refused = jobs_->fail(req->worker_id(), req->lease_id(), req->job_id(), req->frame(),
+                                    buckets, req->kind() == v1::FAILURE_SCENE, req->message());
+  if (!refused.empty()) {
+    spdlog::warn("event=fail_refused job={} worker={} reason=\"{}\"", req->job_id(),
+                 req->worker_id(), refused);
+    return Status(StatusCode::FAILED_PRECONDITION, refused);
+  }
   return Status::OK;
 }
 
@@ -344,11 +457,11 @@ Status WorkersServiceImpl::GetBlobs(grpc::ServerContext* ctx, const v1::GetBlobs
                                     grpc::ServerWriter<v1::BlobChunk>* writer) {
   if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   for (const auto& d : req->digests()) {
-    auto data = blobs_->get(d);
-    if (!data) return Status(StatusCode::NOT_FOUND, "no blob " + d);
-    counters_->blob_bytes_out += static_cast<long long>(data->size());
-    if (!stream_chunks<v1::BlobChunk>(writer, *data, [&](v1::BlobChunk& c) { c.set_digest(d); }))
-      return Status::OK;
+    ReadResult r = stream_chunks<v1::BlobChunk>(
+        writer, [&](v1::BlobChunk& c) { c.set_digest(d); },
+        [&](const ChunkFn& fn) { return blobs_->read_chunks(d, fn); }, &counters_->blob_bytes_out);
+    if (r == ReadResult::Missing) return Status(StatusCode::NOT_FOUND, "no blob " + d);
+    if (r == ReadResult::Stopped) return Status::OK;  // the worker went away
   }
   return Status::OK;
 }

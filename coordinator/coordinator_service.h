@@ -6,6 +6,7 @@
 
 #include "common/bundle/blob_store.h"
 #include "coordinator/coordinator.h"
+#include "coordinator/data_dir_guard.h"
 #include "coordinator/farm_counters.h"
 #include "coordinator/job_manager.h"
 #include "reyes/v1/farm.grpc.pb.h"
@@ -14,9 +15,16 @@ namespace reyes {
 
 class FarmServiceImpl final : public reyes::v1::Farm::Service {
  public:
+  // guard (may be null): refuses new work while the data dir is full.
   FarmServiceImpl(JobManager* jobs, BlobStore* blobs, const CoordinatorConfig* cfg,
-                  const std::atomic<bool>* stopping, FarmCounters* counters)
-      : jobs_(jobs), blobs_(blobs), cfg_(cfg), stopping_(stopping), counters_(counters) {}
+                  const std::atomic<bool>* stopping, FarmCounters* counters,
+                  const DataDirGuard* guard = nullptr)
+      : jobs_(jobs),
+        blobs_(blobs),
+        cfg_(cfg),
+        stopping_(stopping),
+        counters_(counters),
+        guard_(guard) {}
 
   grpc::Status FindMissingBlobs(grpc::ServerContext*, const v1::FindMissingBlobsRequest*,
                                 v1::FindMissingBlobsResponse*) override;
@@ -40,13 +48,14 @@ class FarmServiceImpl final : public reyes::v1::Farm::Service {
   const CoordinatorConfig* cfg_;
   const std::atomic<bool>* stopping_;
   FarmCounters* counters_;
+  const DataDirGuard* guard_;
 };
 
 class WorkersServiceImpl final : public reyes::v1::Workers::Service {
  public:
   WorkersServiceImpl(JobManager* jobs, BlobStore* blobs, const CoordinatorConfig* cfg,
-                     FarmCounters* counters)
-      : jobs_(jobs), blobs_(blobs), cfg_(cfg), counters_(counters) {}
+                     FarmCounters* counters, const DataDirGuard* guard = nullptr)
+      : jobs_(jobs), blobs_(blobs), cfg_(cfg), counters_(counters), guard_(guard) {}
 
   grpc::Status RegisterWorker(grpc::ServerContext*, const v1::RegisterWorkerRequest*,
                               v1::RegisterWorkerResponse*) override;
@@ -56,23 +65,25 @@ class WorkersServiceImpl final : public reyes::v1::Workers::Service {
                          v1::HeartbeatResponse*) override;
   grpc::Status CompleteBucket(grpc::ServerContext*, const v1::CompleteBucketRequest*,
                               v1::CompleteBucketResponse*) override;
+  grpc::Status CompleteBuckets(grpc::ServerContext*, const v1::CompleteBucketsRequest*,
+                               v1::CompleteBucketsResponse*) override;
   grpc::Status FailBucket(grpc::ServerContext*, const v1::FailBucketRequest*,
                           v1::FailBucketResponse*) override;
   grpc::Status GetBlobs(grpc::ServerContext*, const v1::GetBlobsRequest*,
                         grpc::ServerWriter<v1::BlobChunk>*) override;
 
  private:
+  // Checks one tile (digest, lease, rectangle), stores it durably, then records it.
+  grpc::Status accept_tile(const v1::CompleteBucketRequest& req, v1::CompleteBucketResponse* resp);
   JobManager* jobs_;
   BlobStore* blobs_;
   const CoordinatorConfig* cfg_;
   FarmCounters* counters_;
+  const DataDirGuard* guard_;
 };
 
 // Message conversions shared by the adapters and the clients.
 void to_proto(const Manifest& m, v1::Manifest* out);
 Manifest from_proto(const v1::Manifest& m);
 void to_proto(const JobRec& j, int workers_busy, double now, v1::JobStatus* out);
-// Splits data into chunks of at most 1 MiB (one empty chunk for empty data).
-std::vector<std::string> split_chunks(const std::string& data);
-
 }  // namespace reyes

@@ -297,7 +297,13 @@ std::vector<std::string> JobManager::heartbeat(const std::string& worker_id,
   return cancelled;
 }
 
-void JobManager::release_lease_locked(const LeaseRec& lease, bool count_attempt) {
+bool LeaseRec::holds(const std::string& worker_id, const std::string& job_id, int frame_index,
+                     int bucket) const {
+  return worker == worker_id && job == job_id && frame == frame_index &&
+         std::find(buckets.begin(), buckets.end(), bucket) != buckets.end();
+}
+
+void JobManager::release_lease_locked(const LeaseRec& lease, bool count_attempt, bool avoid) {
   JobRec* j = find_locked(lease.job);
   if (!j || job_finished(j->state)) return;
   auto& fr = j->frames[lease.frame];
@@ -306,8 +312,8 @@ void JobManager::release_lease_locked(const LeaseRec& lease, bool count_attempt)
     if (b.state != BucketState::Leased || b.lease_id != lease.id) continue;
     b.state = BucketState::Pending;
     b.lease_id.clear();
+    if (avoid) b.tried_by.insert(lease.worker);
     if (!count_attempt) continue;
-    b.tried_by.insert(lease.worker);
     ++b.attempts;
     if (store_) store_->set_bucket_attempts(j->id, lease.frame, k, b.attempts);
     if (b.attempts >= cfg_.max_attempts) {
@@ -318,6 +324,70 @@ void JobManager::release_lease_locked(const LeaseRec& lease, bool count_attempt)
       return;
     }
   }
+}
+
+const LeaseRec* JobManager::tile_lease_locked(const std::string& worker_id,
+                                              const std::string& lease_id,
+                                              const std::string& job_id, int frame,
+                                              int bucket) const {
+  if (!workers_.count(worker_id)) return nullptr;
+  for (const auto* m : {&leases_, &ended_}) {
+    auto it = m->find(lease_id);
+    if (it != m->end() && it->second.holds(worker_id, job_id, frame, bucket)) return &it->second;
+  }
+  return nullptr;
+}
+
+bool JobManager::lease_open_locked(const LeaseRec& lease) const {
+  for (const auto& j : jobs_) {
+    if (j.id != lease.job) continue;
+    if (job_finished(j.state) || lease.frame >= (int)j.frames.size()) return false;
+    const auto& buckets = j.frames[lease.frame].buckets;
+    for (int k : lease.buckets)
+      if (buckets[k].state == BucketState::Leased && buckets[k].lease_id == lease.id) return true;
+    return false;
+  }
+  return false;
+}
+
+std::map<std::string, LeaseRec>::iterator JobManager::end_lease_locked(
+    std::map<std::string, LeaseRec>::iterator it) {
+  LeaseRec& l = ended_[it->first];
+  l = std::move(it->second);
+  l.ended = now_();
+  return leases_.erase(it);
+}
+
+void JobManager::prune_ended_locked(double t) {
+  // Late tiles are recognised for a while after their lease ended; the map stays bounded.
+  constexpr size_t kMaxEnded = 100000;
+  const double keep = std::max(60.0, 6 * cfg_.lease_seconds);
+  while (!ended_.empty() &&
+         (ended_.size() > kMaxEnded || ended_.begin()->second.ended < t - keep))
+    ended_.erase(ended_.begin());
+}
+
+bool JobManager::may_deliver(const std::string& worker_id, const std::string& lease_id,
+                             const std::string& job_id, int frame, int bucket) const {
+  std::lock_guard lock(mu_);
+  return tile_lease_locked(worker_id, lease_id, job_id, frame, bucket) != nullptr;
+}
+
+CompleteResult JobManager::duplicate_tile_locked(const JobRec& j, const BucketRec& b, int bucket,
+                                                 const std::string& worker_id,
+                                                 const std::string& digest) {
+  CompleteResult r;
+  if (b.tile_digest == digest) {
+    r.reason = "duplicate tile (identical)";
+    return r;
+  }
+  spdlog::error(
+      "event=tile_mismatch job={} bucket={} worker={} digest={} stored={} "
+      "(the worker is marked suspect)",
+      j.id, bucket, worker_id, digest, b.tile_digest);
+  if (auto w = workers_.find(worker_id); w != workers_.end()) w->second.suspect = true;
+  r.reason = "duplicate tile differs from the stored one";
+  return r;
 }
 
 CompleteResult JobManager::complete(const std::string& worker_id, const std::string& lease_id,
@@ -339,33 +409,23 @@ CompleteResult JobManager::complete(const std::string& worker_id, const std::str
     r.reason = "no such bucket";
     return r;
   }
-  if (auto w = workers_.find(worker_id); w != workers_.end()) w->second.last_seen = now_();
-  auto& fr = j->frames[frame];
-  auto& b = fr.buckets[bucket];
-  if (b.state == BucketState::Done) {
-    if (b.tile_digest != digest) {
-      spdlog::error(
-          "event=tile_mismatch job={} frame={} bucket={} worker={} digest={} stored={} "
-          "(the worker is marked suspect)",
-          job_id, fr.spec.number, bucket, worker_id, digest, b.tile_digest);
-      if (auto w = workers_.find(worker_id); w != workers_.end()) w->second.suspect = true;
-      r.reason = "duplicate tile differs from the stored one";
-    } else {
-      r.reason = "duplicate tile (identical)";
-    }
+  if (!tile_lease_locked(worker_id, lease_id, job_id, frame, bucket)) {
+    r.reason = "this worker holds no lease of this bucket";
     return r;
   }
-  // A stale lease is fine while the bucket is still open: first valid tile wins.
-  auto lit = leases_.find(lease_id);
+  workers_[worker_id].last_seen = now_();
+  auto& fr = j->frames[frame];
+  auto& b = fr.buckets[bucket];
+  if (b.state == BucketState::Done) return duplicate_tile_locked(*j, b, bucket, worker_id, digest);
+  // A late tile on an ended lease is fine while the bucket is still open: first one wins.
   b.state = BucketState::Done;
   b.tile_digest = digest;
   b.lease_id.clear();
   ++fr.done;
   j->grids_shaded_again += grids_again;
-  if (lit != leases_.end()) {
-    auto& lb = lit->second.buckets;
-    lb.erase(std::remove(lb.begin(), lb.end(), bucket), lb.end());
-    if (lb.empty()) leases_.erase(lit);
+  if (auto lit = leases_.find(lease_id); lit != leases_.end()) {
+    lit->second.deadline = now_() + cfg_.lease_seconds;  // delivering: alive
+    if (!lease_open_locked(lit->second)) end_lease_locked(lit);
   }
   if (store_) store_->set_bucket_done(job_id, frame, bucket, digest);
   r.accepted = true;
@@ -374,28 +434,44 @@ CompleteResult JobManager::complete(const std::string& worker_id, const std::str
   return r;
 }
 
-void JobManager::fail(const std::string& worker_id, const std::string& lease_id,
-                      const std::string& job_id, int frame, const std::vector<int>& buckets,
-                      bool scene_error, const std::string& message) {
+bool JobManager::scene_failure_confirmed_locked(JobRec& j, const std::string& worker_id) {
+  int reports = ++j.scene_reports[worker_id];
+  return j.scene_reports.size() >= 2 || (workers_.size() <= 1 && reports >= 2);
+}
+
+std::string JobManager::fail(const std::string& worker_id, const std::string& lease_id,
+                             const std::string& job_id, int frame, const std::vector<int>& buckets,
+                             bool scene_error, const std::string& message) {
   std::lock_guard lock(mu_);
   JobRec* j = find_locked(job_id);
-  if (!j || job_finished(j->state)) return;
-  if (scene_error) {
-    fail_job_locked(*j, message);
-    return;
-  }
-  spdlog::warn("event=buckets_failed worker={} buckets={} job={} error=\"{}\"", worker_id,
-               buckets.size(), job_id, message);
-  j->worker_failures[worker_id] += static_cast<int>(buckets.size());
+  if (!j) return "unknown job";
+  if (job_finished(j->state)) return "";
   auto it = leases_.find(lease_id);
-  if (it == leases_.end()) return;
+  if (!workers_.count(worker_id) || it == leases_.end() || it->second.worker != worker_id ||
+      it->second.job != job_id || it->second.frame != frame)
+    return "this worker holds no live lease for this job and frame";
+  for (int k : buckets)
+    if (!it->second.holds(worker_id, job_id, frame, k))
+      return "bucket " + std::to_string(k) + " is not in the lease";
   LeaseRec part = it->second;
   part.buckets = buckets;
-  release_lease_locked(part, true);
-  auto& lb = it->second.buckets;
-  for (int k : buckets) lb.erase(std::remove(lb.begin(), lb.end(), k), lb.end());
-  if (lb.empty()) leases_.erase(it);
+  if (scene_error && scene_failure_confirmed_locked(*j, worker_id)) {
+    fail_job_locked(*j, message);
+    return "";
+  }
+  spdlog::warn("event=buckets_failed worker={} buckets={} job={} scene={} error=\"{}\"",
+               worker_id, buckets.size(), job_id, scene_error, message);
+  if (!scene_error) j->worker_failures[worker_id] += static_cast<int>(buckets.size());
+  release_lease_locked(part, !scene_error, true);
+  it = leases_.find(lease_id);  // the job may have failed, ending its leases
+  if (it != leases_.end() && !lease_open_locked(it->second)) end_lease_locked(it);
   touch_locked();
+  return "";
+}
+
+void JobManager::fail_job(const std::string& job_id, const std::string& error) {
+  std::lock_guard lock(mu_);
+  if (JobRec* j = find_locked(job_id)) fail_job_locked(*j, error);
 }
 
 void JobManager::fail_job_locked(JobRec& j, const std::string& error) {
@@ -435,24 +511,31 @@ void JobManager::frame_written(const std::string& job_id, int frame,
 int JobManager::expire() {
   std::lock_guard lock(mu_);
   const double t = now_();
-  int expired = 0;
+  // Collected first: releasing may fail a job, which ends every lease of it.
+  std::vector<LeaseRec> expired;
   for (auto it = leases_.begin(); it != leases_.end();) {
-    if (it->second.deadline < t) {
-      spdlog::warn("event=lease_expired lease={} worker={} buckets={} (back to the queue)",
-                   it->first, it->second.worker, it->second.buckets.size());
-      LeaseRec l = it->second;
-      it = leases_.erase(it);
-      release_lease_locked(l, true);
-      ++expired;
-    } else {
+    if (it->second.deadline >= t) {
       ++it;
+      continue;
     }
+    spdlog::warn("event=lease_expired lease={} worker={} buckets={} (back to the queue)",
+                 it->first, it->second.worker, it->second.buckets.size());
+    expired.push_back(it->second);
+    it = end_lease_locked(it);
   }
+  for (const auto& l : expired) release_lease_locked(l, true, true);
+  leases_expired_total_ += static_cast<long long>(expired.size());
+  prune_ended_locked(t);
   for (auto it = workers_.begin(); it != workers_.end();)
     it = (t - it->second.last_seen > cfg_.worker_timeout_seconds) ? workers_.erase(it)
                                                                   : std::next(it);
-  if (expired) touch_locked();
-  return expired;
+  if (!expired.empty()) touch_locked();
+  return static_cast<int>(expired.size());
+}
+
+long long JobManager::leases_expired_total() const {
+  std::lock_guard lock(mu_);
+  return leases_expired_total_;
 }
 
 std::vector<std::pair<std::string, int>> JobManager::frames_to_write() const {

@@ -55,17 +55,28 @@ class JobManager {
   std::vector<std::string> heartbeat(const std::string& worker_id,
                                      const std::vector<std::string>& lease_ids,
                                      bool* unknown_worker);
-  // The tile must already be durable (its file written) when this is called.
+  // True when this worker holds, or held until recently, a lease of this bucket: the only
+  // tiles the coordinator stores. A registered worker is required.
+  bool may_deliver(const std::string& worker_id, const std::string& lease_id,
+                   const std::string& job_id, int frame, int bucket) const;
+  // The tile must already be durable (its file written) when this is called. A tile that
+  // arrives on a live lease renews it: a worker that is delivering is alive.
   CompleteResult complete(const std::string& worker_id, const std::string& lease_id,
                           const std::string& job_id, int frame, int bucket,
                           const std::string& tile_digest, long long grids_again);
-  void fail(const std::string& worker_id, const std::string& lease_id, const std::string& job_id,
-            int frame, const std::vector<int>& buckets, bool scene_error,
-            const std::string& message);
+  // A worker gives up buckets of its live lease. A scene failure fails the job only once
+  // confirmed (a second worker reports one, or the only live worker reports it again);
+  // until then the buckets go back to the queue. Returns why the report was refused, or "".
+  std::string fail(const std::string& worker_id, const std::string& lease_id,
+                   const std::string& job_id, int frame, const std::vector<int>& buckets,
+                   bool scene_error, const std::string& message);
+  // Fails a job for the coordinator's own reasons (e.g. its frame cannot be written).
+  void fail_job(const std::string& job_id, const std::string& error);
   void frame_written(const std::string& job_id, int frame, const std::vector<std::string>& outputs);
 
   // Expires leases and forgets silent workers; returns the number of leases expired.
   int expire();
+  long long leases_expired_total() const;
   // Frames whose buckets are all done but whose displays are not written yet.
   std::vector<std::pair<std::string, int>> frames_to_write() const;
   // Bumped on every change, for watchers.
@@ -77,7 +88,19 @@ class JobManager {
   bool worker_suspect(const std::string& worker_id) const;
 
  private:
-  void release_lease_locked(const LeaseRec& lease, bool count_attempt);
+  // Puts the lease's buckets that are still leased under it back in the queue; with
+  // count_attempt each counts a failed attempt, with avoid the worker is not given them again.
+  void release_lease_locked(const LeaseRec& lease, bool count_attempt, bool avoid);
+  const LeaseRec* tile_lease_locked(const std::string& worker_id, const std::string& lease_id,
+                                    const std::string& job_id, int frame, int bucket) const;
+  bool lease_open_locked(const LeaseRec& lease) const;
+  // Moves a lease to the recently ended ones; returns the next live lease.
+  std::map<std::string, LeaseRec>::iterator end_lease_locked(
+      std::map<std::string, LeaseRec>::iterator it);
+  void prune_ended_locked(double t);
+  bool scene_failure_confirmed_locked(JobRec& job, const std::string& worker_id);
+  CompleteResult duplicate_tile_locked(const JobRec& job, const BucketRec& b, int bucket,
+                                       const std::string& worker_id, const std::string& digest);
   void fail_job_locked(JobRec& job, const std::string& error);
   void finish_if_done_locked(JobRec& job);
   JobRec* find_locked(const std::string& id);
@@ -90,6 +113,10 @@ class JobManager {
   mutable std::mutex mu_;
   std::vector<JobRec> jobs_;
   std::map<std::string, LeaseRec> leases_;
+  // Leases that expired or were delivered recently: their late or duplicate tiles are still
+  // recognised (ids increase, so the map is in age order).
+  std::map<std::string, LeaseRec> ended_;
+  long long leases_expired_total_ = 0;
   std::map<std::string, WorkerRec> workers_;
   long long next_seq_ = 1;
   unsigned long long next_id_ = 1;

@@ -57,6 +57,8 @@ struct JobRec {
   std::string output_override;  // first Display's file name, when the client chose one
   std::vector<FrameRec> frames;
   std::map<std::string, int> worker_failures;  // worker id -> failed buckets
+  // Scene failures reported by workers, not yet confirmed (worker id -> reports).
+  std::map<std::string, int> scene_reports;
   double started = 0, finished = 0;
   long long grids_shaded_again = 0;
 };
@@ -64,8 +66,11 @@ struct JobRec {
 struct LeaseRec {
   std::string id, worker, job;
   int frame = 0;
-  std::vector<int> buckets;
+  std::vector<int> buckets;  // as granted; a bucket stays listed after its tile arrives
   double deadline = 0;
+  double ended = 0;  // when it expired or was fully delivered (ended leases only)
+  bool holds(const std::string& worker_id, const std::string& job_id, int frame_index,
+             int bucket) const;
 };
 
 struct WorkerRec {

@@ -114,17 +114,114 @@ TEST_F(Fixture, StaleAndDuplicateTiles) {
   now += 11;
   jm->heartbeat(b, {}, nullptr);
   jm->expire();
+  auto gb = jm->lease(b, 2, nullptr);  // a's buckets, re-leased to b
+  ASSERT_TRUE(gb);
+  ASSERT_EQ(gb->buckets.size(), 2u);
   // a's lease expired, but bucket 0 is still open: the late tile is taken.
   EXPECT_TRUE(jm->complete(a, g->lease_id, job, 0, 0, "x", 0).accepted);
-  // The same tile again: refused, identical.
-  auto dup = jm->complete(b, "other", job, 0, 0, "x", 0);
+  // The same tile from b: refused, identical.
+  auto dup = jm->complete(b, gb->lease_id, job, 0, 0, "x", 0);
   EXPECT_FALSE(dup.accepted);
   EXPECT_NE(dup.reason.find("identical"), std::string::npos);
   EXPECT_FALSE(jm->worker_suspect(b));
   // A different tile for a finished bucket marks the sender suspect.
-  auto bad = jm->complete(b, "other", job, 0, 0, "y", 0);
+  auto bad = jm->complete(b, gb->lease_id, job, 0, 0, "y", 0);
   EXPECT_FALSE(bad.accepted);
   EXPECT_TRUE(jm->worker_suspect(b));
+}
+
+// Issue 14 item 1: a job failing through expiry while it holds other leases.
+TEST_F(Fixture, ExpiryThatFailsAJobWithOtherLeasesHeld) {
+  cfg.max_attempts = 1;
+  cfg.max_buckets_per_lease = 1;
+  jm = std::make_unique<JobManager>(cfg, nullptr, [this] { return now; }, kVersion);
+  std::string job = jm->submit("j", 0, {}, 0, frames(1, 64, 16), "");  // four buckets
+  std::string a = worker("a");
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(jm->lease(a, 1, nullptr));
+  EXPECT_EQ(jm->active_leases(), 3u);
+  now += 11;
+  EXPECT_EQ(jm->expire(), 3);
+  EXPECT_EQ(jm->active_leases(), 0u);
+  auto j = jm->job(job);
+  EXPECT_EQ(j->state, JobState::Failed);
+  EXPECT_NE(j->error.find("failed 1 times (limit 1)"), std::string::npos) << j->error;
+  EXPECT_EQ(jm->leases_expired_total(), 3);
+}
+
+// The same through FailBucket: the failure that fails the job ends the lease it came on.
+TEST_F(Fixture, FailureThatFailsAJobEndsItsLease) {
+  cfg.max_attempts = 1;
+  jm = std::make_unique<JobManager>(cfg, nullptr, [this] { return now; }, kVersion);
+  std::string job = jm->submit("j", 0, {}, 0, frames(1, 64, 16), "");
+  std::string a = worker("a");
+  auto g = jm->lease(a, 4, nullptr);
+  ASSERT_TRUE(g);
+  ASSERT_TRUE(jm->lease(a, 4, nullptr) == std::nullopt);
+  EXPECT_EQ(jm->fail(a, g->lease_id, job, 0, {0}, false, "out of memory"), "");
+  EXPECT_EQ(jm->job(job)->state, JobState::Failed);
+  EXPECT_EQ(jm->active_leases(), 0u);
+}
+
+// Issue 14 item 7: tiles are taken only under a lease this worker holds for that bucket.
+TEST_F(Fixture, ForgedTilesAreRefused) {
+  std::string job = jm->submit("j", 0, {}, 0, frames(1, 32, 16), "");  // two buckets
+  std::string a = worker("a"), m = worker("mallory");
+  auto g = jm->lease(a, 1, nullptr);  // bucket 0
+  ASSERT_TRUE(g);
+  EXPECT_FALSE(jm->complete("w-unregistered", g->lease_id, job, 0, 0, "forged", 0).accepted);
+  EXPECT_FALSE(jm->complete(m, "", job, 0, 0, "forged", 0).accepted);
+  EXPECT_FALSE(jm->complete(m, g->lease_id, job, 0, 0, "forged", 0).accepted);  // a's lease
+  EXPECT_FALSE(jm->complete(a, g->lease_id, job, 0, 1, "forged", 0).accepted);  // never leased
+  EXPECT_FALSE(jm->may_deliver(m, g->lease_id, job, 0, 0));
+  EXPECT_TRUE(jm->may_deliver(a, g->lease_id, job, 0, 0));
+  // The honest tile is still taken, and its worker is not suspect.
+  EXPECT_TRUE(jm->complete(a, g->lease_id, job, 0, 0, "real", 0).accepted);
+  EXPECT_FALSE(jm->worker_suspect(a));
+  EXPECT_EQ(jm->job(job)->frames[0].done, 1);
+}
+
+// Issue 14 item 8: failures too; and one worker's scene failure does not fail a job alone.
+TEST_F(Fixture, ForgedFailuresAreRefusedAndSceneFailuresNeedASecondWorker) {
+  std::string job = jm->submit("j", 0, {}, 0, frames(1, 32, 16), "");
+  std::string a = worker("a"), b = worker("b"), m = worker("mallory");
+  auto g = jm->lease(a, 1, nullptr);
+  ASSERT_TRUE(g);
+  EXPECT_NE(jm->fail("w-unregistered", g->lease_id, job, 0, {0}, true, "forged"), "");
+  EXPECT_NE(jm->fail(m, "", job, 0, {0}, true, "forged"), "");
+  EXPECT_NE(jm->fail(m, g->lease_id, job, 0, {0}, true, "forged"), "");
+  EXPECT_NE(jm->fail(a, g->lease_id, job, 0, {1}, true, "forged"), "");  // not in the lease
+  EXPECT_EQ(jm->job(job)->state, JobState::Running);
+  // a reports a scene failure: the bucket goes to another worker, the job lives.
+  EXPECT_EQ(jm->fail(a, g->lease_id, job, 0, {0}, true, "bucketmemory exceeded"), "");
+  EXPECT_EQ(jm->job(job)->state, JobState::Running);
+  EXPECT_EQ(jm->job(job)->frames[0].buckets[0].attempts, 0);
+  auto gb = jm->lease(b, 1, nullptr);
+  ASSERT_TRUE(gb);
+  EXPECT_EQ(gb->buckets[0].first, 0);
+  // b confirms it: now the job fails with the message.
+  EXPECT_EQ(jm->fail(b, gb->lease_id, job, 0, {0}, true, "bucketmemory exceeded"), "");
+  EXPECT_EQ(jm->job(job)->state, JobState::Failed);
+  EXPECT_EQ(jm->job(job)->error, "bucketmemory exceeded");
+}
+
+// Issue 14 item 2: a worker that is delivering tiles keeps its lease, even without
+// heartbeats naming it.
+TEST_F(Fixture, DeliveringKeepsALeaseAlive) {
+  std::string job = jm->submit("j", 0, {}, 0, frames(1, 64, 16), "");  // four buckets
+  std::string a = worker("a");
+  auto g = jm->lease(a, 4, nullptr);
+  ASSERT_TRUE(g);
+  for (int k = 0; k < 3; ++k) {
+    now += 8;
+    EXPECT_TRUE(jm->complete(a, g->lease_id, job, 0, k, "d", 0).accepted);
+    EXPECT_EQ(jm->expire(), 0);
+  }
+  EXPECT_EQ(jm->active_leases(), 1u);
+  EXPECT_TRUE(jm->complete(a, g->lease_id, job, 0, 3, "d", 0).accepted);
+  EXPECT_EQ(jm->active_leases(), 0u);  // fully delivered: ended
+  // A duplicate of a delivered tile is still recognised (identical, not forged).
+  auto dup = jm->complete(a, g->lease_id, job, 0, 3, "d", 0);
+  EXPECT_NE(dup.reason.find("identical"), std::string::npos) << dup.reason;
 }
 
 TEST_F(Fixture, FailingWorkersAreKeptOffAJob) {
@@ -149,7 +246,12 @@ TEST_F(Fixture, SceneErrorsFailTheJobAtOnce) {
   auto g = jm->lease(a, 1, nullptr);
   ASSERT_TRUE(g);
   EXPECT_EQ(g->job_id, job2);
-  jm->fail(a, g->lease_id, job2, 0, {0}, true, "missing shader");
+  // The only live worker: its second report of the scene failure confirms it.
+  EXPECT_EQ(jm->fail(a, g->lease_id, job2, 0, {0}, true, "missing shader"), "");
+  EXPECT_EQ(jm->job(job2)->state, JobState::Running);
+  auto g2 = jm->lease(a, 1, nullptr);
+  ASSERT_TRUE(g2);
+  EXPECT_EQ(jm->fail(a, g2->lease_id, job2, 0, {0}, true, "missing shader"), "");
   EXPECT_EQ(jm->job(job2)->state, JobState::Failed);
   EXPECT_EQ(jm->job(job2)->error, "missing shader");
 }

@@ -18,6 +18,7 @@
 #include "common/reyes/bucket_renderer.h"
 #include "common/reyes/grid_cache.h"
 #include "reyes/v1/farm.grpc.pb.h"
+#include "worker/outbox.h"
 
 namespace reyes {
 
@@ -34,55 +35,16 @@ void sleep_for(double s) { std::this_thread::sleep_for(std::chrono::duration<dou
 
 }  // namespace
 
-// Tiles waiting to be sent, delivered in order by one thread.
-class Outbox {
- public:
-  using Send = std::function<void(const v1::CompleteBucketRequest&)>;
-  explicit Outbox(Send send) : send_(std::move(send)), thread_([this] { loop(); }) {}
-  ~Outbox() {
-    {
-      std::lock_guard lock(mu_);
-      done_ = true;
-    }
-    cv_.notify_all();
-    thread_.join();
-  }
-  void push(std::unique_ptr<v1::CompleteBucketRequest> r) {
-    {
-      std::lock_guard lock(mu_);
-      queue_.push_back(std::move(r));
-    }
-    cv_.notify_all();
-  }
-  // Waits until every queued tile has been sent.
-  void drain() {
-    std::unique_lock lock(mu_);
-    cv_.wait(lock, [&] { return queue_.empty() && in_flight_ == 0; });
-  }
-
- private:
-  void loop() {
-    std::unique_lock lock(mu_);
-    for (;;) {
-      cv_.wait(lock, [&] { return done_ || !queue_.empty(); });
-      if (queue_.empty()) return;
-      auto r = std::move(queue_.front());
-      queue_.pop_front();
-      ++in_flight_;
-      lock.unlock();
-      send_(*r);
-      lock.lock();
-      --in_flight_;
-      cv_.notify_all();
-    }
-  }
-  Send send_;
-  std::mutex mu_;
-  std::condition_variable cv_;
-  std::deque<std::unique_ptr<v1::CompleteBucketRequest>> queue_;
-  int in_flight_ = 0;
-  bool done_ = false;
-  std::thread thread_;
+// One lease being rendered: its scene and grid cache, and what is left of it.
+struct LeaseWork {
+  v1::Lease lease;
+  std::shared_ptr<const JobScenes> scenes;
+  std::shared_ptr<GridCache> grids;
+  std::atomic<int> remaining{0};  // buckets not yet rendered (or skipped)
+  std::atomic<int> unsettled{0};  // buckets whose tile is not yet answered for
+  std::atomic<bool> failed{false};
+  std::mutex mu;
+  std::string message;
 };
 
 struct Worker::Impl {
@@ -132,21 +94,62 @@ Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::mo
   impl_->stub = v1::Workers::NewStub(impl_->channel);
   impl_->scenes = std::make_unique<SceneCache>(cfg_.cache_dir, cfg_.cache_bytes);
   Impl* im = impl_.get();
-  impl_->outbox = std::make_unique<Outbox>([im](const v1::CompleteBucketRequest& req) {
-    v1::CompleteBucketResponse resp;
-    for (int attempt = 0; attempt < 3; ++attempt) {
-      grpc::ClientContext ctx;
-      ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
-      grpc::Status st = im->stub->CompleteBucket(&ctx, req, &resp);
-      if (st.ok()) return;
-      spdlog::warn("event=tile_not_delivered job={} frame={} bucket={} error=\"{}\" attempt={}",
-                   req.job_id(), req.frame(), req.bucket(), st.error_message(), attempt + 1);
-      std::this_thread::sleep_for(std::chrono::milliseconds(200 << attempt));
-    }
-  });
+  impl_->outbox = std::make_unique<Outbox>(
+      [im](const v1::CompleteBucketsRequest& req, v1::CompleteBucketsResponse* resp) {
+        grpc::ClientContext ctx;
+        ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+        grpc::Status st = im->stub->CompleteBuckets(&ctx, req, resp);
+        if (!st.ok()) spdlog::warn("event=tiles_not_delivered error=\"{}\"", st.error_message());
+        return st.ok();
+      },
+      [im](const std::string& lease_id) {
+        std::lock_guard lock(im->mu);
+        return im->cancelled_leases.count(lease_id) > 0;
+      });
 }
 
 Worker::~Worker() = default;
+
+std::unique_ptr<v1::CompleteBucketRequest> Worker::render_one(LeaseWork& work, int i,
+                                                              const std::string& worker_id) {
+  const v1::Lease& l = work.lease;
+  const auto& b = l.buckets(i);
+  PixelRect rect{b.x0(), b.y0(), b.x1(), b.y1()};
+  BucketContext ctx;
+  ctx.grids = work.grids.get();
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    Tile tile = render_bucket(*work.scenes->built.frames[l.frame()],
+                              *work.scenes->setups[l.frame()], rect, ctx);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    stats_.bucket_seconds.observe(seconds);
+    auto req = std::make_unique<v1::CompleteBucketRequest>();
+    req->set_worker_id(worker_id);
+    req->set_lease_id(l.lease_id());
+    req->set_job_id(l.job_id());
+    req->set_frame(l.frame());
+    req->set_bucket(b.index());
+    req->set_tile(encode_tile(tile));
+    req->set_tile_digest(sha256_hex(req->tile()));
+    req->set_render_seconds(seconds);
+    req->set_grids_shaded_again(static_cast<long long>(ctx.stats.grids_shaded_again));
+    stats_.tile_bytes_out += static_cast<long long>(req->tile().size());
+    ++stats_.buckets;
+    stats_.grids_shaded_again += static_cast<long long>(ctx.stats.grids_shaded_again);
+    spdlog::debug("event=bucket_rendered job={} frame={} bucket={} seconds={:.4f}", l.job_id(),
+                  l.frame(), b.index(), seconds);
+    return req;
+  } catch (const std::exception& e) {
+    std::lock_guard lock(work.mu);
+    work.failed = true;
+    work.message = e.what();
+    const std::string& root = work.scenes->root;  // bundle-relative file names
+    for (size_t at; (at = work.message.find(root)) != std::string::npos;)
+      work.message.erase(at, root.size());
+    return nullptr;
+  }
+}
 
 int Worker::run() {
   Impl& im = *impl_;
@@ -175,7 +178,8 @@ int Worker::run() {
         ctx.set_deadline(deadline(2.0));
         if (im.stub->Heartbeat(&ctx, req, &resp).ok()) {
           std::lock_guard lock(im.mu);
-          for (const auto& c : resp.cancelled_leases()) im.cancelled_leases.insert(c);
+          for (const auto& c : resp.cancelled_leases())
+            if (im.active_leases.count(c)) im.cancelled_leases.insert(c);
           if (resp.unknown_worker() && im.worker_id == wid) im.worker_id.clear();
         }
       }
@@ -323,25 +327,24 @@ int Worker::run() {
           grids = im.grids;
         }
         // Each bucket is a task on the arena; the main loop leases more work as soon as few
-        // buckets are left in flight, so threads never wait for a lease round trip.
-        struct LeaseWork {
-          v1::Lease lease;
-          std::shared_ptr<const JobScenes> scenes;
-          std::shared_ptr<GridCache> grids;
-          std::atomic<int> remaining{0};
-          std::atomic<bool> failed{false};
-          std::mutex mu;
-          std::string message;
-        };
+        // buckets are left in flight, so threads never wait for a lease round trip. The lease
+        // stays active (heartbeated) until every bucket of it is settled: rendered and its
+        // tile answered for by the coordinator, skipped, or failed.
         auto work = std::make_shared<LeaseWork>();
         work->lease = lease;
         work->scenes = scenes;
         work->grids = grids;
-        work->remaining = lease.buckets_size();
+        work->remaining = work->unsettled = lease.buckets_size();
+        auto settle = [&im, work] {
+          if (--work->unsettled > 0) return;
+          std::lock_guard lock(im.mu);
+          im.active_leases.erase(work->lease.lease_id());
+          im.cancelled_leases.erase(work->lease.lease_id());
+        };
         for (int i = 0; i < lease.buckets_size(); ++i) {
           ++inflight;
           tsan_release(work.get());  // TBB's hand-off of the task is invisible to TSan
-          arena.enqueue([this, &im, &inflight, work, wid, i, fail_lease] {
+          arena.enqueue([this, &im, &inflight, work, wid, i, fail_lease, settle] {
             tsan_acquire(work.get());
             const v1::Lease& l = work->lease;
             bool skip;
@@ -349,49 +352,12 @@ int Worker::run() {
               std::lock_guard lock(im.mu);
               skip = im.cancelled_leases.count(l.lease_id()) || work->failed;
             }
-            if (!skip) {
-              const auto& b = l.buckets(i);
-              PixelRect rect{b.x0(), b.y0(), b.x1(), b.y1()};
-              BucketContext ctx;
-              ctx.grids = work->grids.get();
-              try {
-                const auto t0 = std::chrono::steady_clock::now();
-                Tile tile = render_bucket(*work->scenes->built.frames[l.frame()],
-                                          *work->scenes->setups[l.frame()], rect, ctx);
-                const double seconds =
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                stats_.bucket_seconds.observe(seconds);
-                auto req = std::make_unique<v1::CompleteBucketRequest>();
-                req->set_worker_id(wid);
-                req->set_lease_id(l.lease_id());
-                req->set_job_id(l.job_id());
-                req->set_frame(l.frame());
-                req->set_bucket(b.index());
-                req->set_tile(encode_tile(tile));
-                req->set_tile_digest(sha256_hex(req->tile()));
-                req->set_render_seconds(seconds);
-                stats_.tile_bytes_out += static_cast<long long>(req->tile().size());
-                spdlog::debug("event=bucket_rendered job={} frame={} bucket={} seconds={:.4f}",
-                              l.job_id(), l.frame(), b.index(), seconds);
-                req->set_grids_shaded_again(static_cast<long long>(ctx.stats.grids_shaded_again));
-                im.outbox->push(std::move(req));  // sent by the outbox thread
-                ++stats_.buckets;
-                stats_.grids_shaded_again += static_cast<long long>(ctx.stats.grids_shaded_again);
-              } catch (const std::exception& e) {
-                std::lock_guard lock(work->mu);
-                work->failed = true;
-                work->message = e.what();
-                const std::string& root = work->scenes->root;  // bundle-relative file names
-                for (size_t at; (at = work->message.find(root)) != std::string::npos;)
-                  work->message.erase(at, root.size());
-              }
-            }
-            if (--work->remaining == 0) {
-              if (work->failed) fail_lease(l, work->message, true);
-              std::lock_guard lock(im.mu);
-              im.active_leases.erase(l.lease_id());
-              im.cancelled_leases.erase(l.lease_id());
-            }
+            auto tile = skip ? nullptr : render_one(*work, i, wid);
+            if (--work->remaining == 0 && work->failed) fail_lease(l, work->message, true);
+            if (tile)
+              im.outbox->push(std::move(tile), settle);  // sent by the outbox thread
+            else
+              settle();
             --inflight;
           });
         }
@@ -404,7 +370,7 @@ int Worker::run() {
   }
   // Finish the buckets in hand (stop() was asked), then deliver their tiles.
   while (inflight > 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  im.outbox->drain();  // deliver every rendered tile before leaving
+  im.outbox->close();  // deliver every rendered tile before leaving (bounded)
   stop_heartbeat();
   return 0;
 }

@@ -36,6 +36,11 @@ struct WorkerStats {
 // Prometheus text for a worker's /metrics.
 std::string worker_metrics(const WorkerStats& stats, int threads);
 
+namespace v1 {
+class CompleteBucketRequest;
+}
+struct LeaseWork;
+
 class Worker {
  public:
   explicit Worker(WorkerConfig cfg);
@@ -48,6 +53,9 @@ class Worker {
   int threads() const { return cfg_.threads; }
 
  private:
+  // Renders bucket i of the lease; null when it fails (the failure is kept in `work`).
+  std::unique_ptr<v1::CompleteBucketRequest> render_one(LeaseWork& work, int i,
+                                                        const std::string& worker_id);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   WorkerConfig cfg_;
