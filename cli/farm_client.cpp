@@ -7,6 +7,7 @@
 
 #include "cli/render_command.h"
 #include "common/bundle/bundle_packer.h"
+#include "common/net/names.h"
 #include "reyes/v1/farm.grpc.pb.h"
 
 namespace reyes {
@@ -191,14 +192,25 @@ bool FarmClient::get(const std::string& job_id, JobView* view, std::string* erro
 }
 
 bool FarmClient::list(std::vector<JobView>* jobs, std::string* error) {
-  v1::ListJobsRequest req;
-  v1::ListJobsResponse resp;
-  grpc::ClientContext ctx;
-  ctx.set_deadline(in_seconds(30));
-  auto s = impl_->stub->ListJobs(&ctx, req, &resp);
-  if (!s.ok()) return *error = describe(s), false;
-  for (const auto& j : resp.jobs()) jobs->push_back(view_of(j));
-  return true;
+  // Page after page, bounded in count and in time; a token that does not move on ends it.
+  constexpr int kMaxPages = 100000;
+  const auto give_up = in_seconds(300);
+  std::string token;
+  for (int page = 0; page < kMaxPages; ++page) {
+    v1::ListJobsRequest req;
+    req.set_page_token(token);
+    v1::ListJobsResponse resp;
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::min(in_seconds(30), give_up));
+    auto s = impl_->stub->ListJobs(&ctx, req, &resp);
+    if (!s.ok()) return *error = describe(s), false;
+    for (const auto& j : resp.jobs()) jobs->push_back(view_of(j));
+    if (resp.next_page_token().empty()) return true;
+    if (resp.next_page_token() == token || resp.jobs_size() == 0)
+      return *error = "the coordinator's job pages do not advance", false;
+    token = resp.next_page_token();
+  }
+  return *error = "more than " + std::to_string(kMaxPages) + " pages of jobs", false;
 }
 
 bool FarmClient::cancel(const std::string& job_id, std::string* state, std::string* error) {
@@ -229,7 +241,7 @@ bool FarmClient::fetch(const std::string& job_id,
     if (c.last() && !on_file(name, data)) {
       ctx.TryCancel();
       reader->Finish();
-      return *error = "cannot write " + name, false;
+      return *error = "cannot write " + log_escape(name, 120), false;
     }
   }
   auto s = reader->Finish();

@@ -9,7 +9,9 @@
 #include <thread>
 
 #include "cli/farm_client.h"
+#include "cli/output_folder.h"
 #include "cli/progress_bar.h"
+#include "common/net/names.h"
 #include "coordinator/coordinator.h"
 #include "worker/worker.h"
 
@@ -48,32 +50,59 @@ class JobProgress {
   std::chrono::steady_clock::time_point last_{};
 };
 
-bool write_file(const std::string& path, const std::string& data) {
-  std::filesystem::path p(path);
+// Writes `data` to `path`, making its folder first (the caller has checked where it is).
+bool write_file(const std::filesystem::path& path, const std::string& data) {
   std::error_code ec;
-  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
-  std::ofstream out(p, std::ios::binary);
+  if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+  std::ofstream out(path, std::ios::binary);
   out.write(data.data(), static_cast<std::streamsize>(data.size()));
   return static_cast<bool>(out);
 }
 
-// Fetches every output and writes it where `reyes render` would.
-int fetch_outputs(FarmClient& client, const JobView& job, const std::string& override_path) {
-  std::map<std::string, std::string> dest;
-  int frames = static_cast<int>(job.frames.size());
+// Where each output of `job` goes (by output name). -o is the user's own choice; every other
+// name comes from the coordinator and must stay inside the output folder, unless `trusted`
+// (the embedded farm: the user's own scene, written where it says, as with --local).
+bool plan_outputs(const JobView& job, const std::string& override_path, bool trusted,
+                  std::map<std::string, std::filesystem::path>* dest, std::string* why) {
+  const std::filesystem::path folder = output_folder(override_path);
+  const int frames = static_cast<int>(job.frames.size());
   for (const auto& f : job.frames)
-    for (size_t i = 0; i < f.outputs.size(); ++i)
-      dest[f.outputs[i]] = client_output_path(f, i, override_path, frames);
-  std::string err;
+    for (size_t i = 0; i < f.outputs.size(); ++i) {
+      bool users_own = i == 0 && !override_path.empty();
+      std::string name = client_output_path(f, i, users_own ? override_path : "", frames);
+      if (users_own || trusted) {
+        (*dest)[f.outputs[i]] = name;
+        continue;
+      }
+      auto to = path_inside(folder, name, why);
+      if (!to) return false;
+      (*dest)[f.outputs[i]] = *to;
+    }
+  return true;
+}
+
+// Fetches every output and writes it where `reyes render` would. Nothing is fetched when a
+// destination is refused; a file the job does not list is refused too.
+int fetch_outputs(FarmClient& client, const JobView& job, const std::string& override_path,
+                  bool trusted = false) {
+  std::map<std::string, std::filesystem::path> dest;
+  std::string err, why;
+  if (!plan_outputs(job, override_path, trusted, &dest, &why)) {
+    std::fprintf(stderr, "error: %s\n", why.c_str());
+    return 1;
+  }
   bool ok = client.fetch(
       job.id,
       [&](const std::string& name, const std::string& data) {
         auto it = dest.find(name);
-        return write_file(it == dest.end() ? name : it->second, data);
+        if (it != dest.end()) return write_file(it->second, data);
+        why = "refused to write \"" + log_escape(name, 120) +
+              "\": the coordinator sent a file the job does not list";
+        return false;
       },
       &err);
   if (!ok) {
-    std::fprintf(stderr, "error: %s\n", err.c_str());
+    std::fprintf(stderr, "error: %s\n", why.empty() ? err.c_str() : why.c_str());
     return 1;
   }
   return 0;
@@ -256,7 +285,7 @@ int run_embedded_render(const RenderCommandOptions& opt) {
       } else {
         JobView done;
         rc = wait_and_report(client, job_id, opt.progress, &done);
-        if (rc == 0) rc = fetch_outputs(client, done, opt.output);
+        if (rc == 0) rc = fetch_outputs(client, done, opt.output, /*trusted=*/true);
         if (rc == 0 && opt.stats)
           std::fprintf(stderr,
                        "%s: %.3fs through the embedded farm, %lld grids shaded more than once\n",

@@ -12,6 +12,7 @@ add_library(reyes_core STATIC
   rib/builder_attributes.cpp
   rib/builder_geometry.cpp
   rib/builder_archives.cpp
+  rib/scene_folder.cpp
   rib/builder_motion.cpp
   rib/scene_loader.cpp
   scene/camera.cpp

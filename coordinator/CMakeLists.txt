@@ -6,6 +6,8 @@ add_library(reyes_coordinator_lib STATIC
   coordinator_service.cpp
   monitor.cpp
   monitor_page.cpp
+  job_pages.cpp
+  client_text.cpp
   coordinator.cpp)
 target_link_libraries(reyes_coordinator_lib PUBLIC reyes_core reyes_proto reyes_net SQLite::SQLite3)
 

@@ -30,6 +30,13 @@ add_executable(job_manager_test job_manager_test.cpp)
 target_link_libraries(job_manager_test PRIVATE reyes_coordinator_lib GTest::gtest_main)
 gtest_discover_tests(job_manager_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# Hostile input at the edges (tests/security): names, client output paths, coordinator texts
+# and pages, the scene-folder rule on both render paths; and real processes.
+add_executable(security_units_test security/names_test.cpp security/output_folder_test.cpp
+               security/coordinator_edge_test.cpp security/scene_folder_test.cpp)
+target_link_libraries(security_units_test PRIVATE reyes_cli_lib GTest::gtest_main)
+gtest_discover_tests(security_units_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
 add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:reyes> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(cli_end_to_end PROPERTIES TIMEOUT 300)

@@ -123,7 +123,13 @@ TEST(ClosedWorld, EscapesAndProgramsAreRefused) {
     EXPECT_NE(r.errors[0].find(c.message), std::string::npos) << r.errors[0];
     PackedBundle b;
     std::string err;
-    ASSERT_TRUE(pack_scene(t.p / "scene/main.rib", b, &err)) << err;
+    bool packed = pack_scene(t.p / "scene/main.rib", b, &err);
+    if (c.line == "ReadArchive \"link.rib\"") {  // the bundle cannot show the link: refused here
+      EXPECT_FALSE(packed);
+      EXPECT_EQ(err, r.errors[0]);
+      continue;
+    }
+    ASSERT_TRUE(packed) << err;
     for (const auto& f : b.manifest.files) EXPECT_EQ(f.path, "main.rib") << c.line;
   }
   for (const std::string kind : {"RunProgram", "DynamicLoad"}) {

@@ -1,8 +1,12 @@
 #include "common/bundle/bundle_packer.h"
 
+#include <unistd.h>
+
 #include <set>
 
+#include "common/core/diagnostics.h"
 #include "common/core/sha256.h"
+#include "common/rib/scene_folder.h"
 #include "common/rib/parser.h"
 #include "common/rib/tokenizer.h"
 
@@ -10,38 +14,84 @@ namespace reyes {
 
 namespace {
 
-// Records the files a RIB file names, without building a scene.
+constexpr int kMaxArchiveChain = 256;   // archives within archives, a bound on links that loop
+constexpr size_t kMaxFiles = 100000;    // as the coordinator allows per bundle
+
+struct Reference {
+  std::string name;
+  SourceLoc loc;
+};
+
+// Records the files a RIB file names, and the inline archives it defines, without building a
+// scene.
 class ReferenceCollector : public RibTarget {
  public:
-  std::vector<std::string> names;
+  std::vector<Reference> refs;
+  std::set<std::string> inline_archives;
   void request(const RibRequest& r) override {
     if (r.name == "ReadArchive" && !r.args.empty() && r.args[0].is_string())
-      names.push_back(r.args[0].string);
+      refs.push_back({r.args[0].string, r.loc});
+    if (r.name == "ArchiveBegin" && !r.args.empty() && r.args[0].is_string())
+      inline_archives.insert(r.args[0].string);
     if (r.name == "Procedural" && r.args.size() >= 2 && r.args[0].is_string() &&
         r.args[0].string == "DelayedReadArchive" && !r.args[1].as_strings().empty())
-      names.push_back(r.args[1].as_strings()[0]);
+      refs.push_back({r.args[1].as_strings()[0], r.loc});
   }
   void syntax_error(const SourceLoc&, const std::string&) override {}  // the render reports them
 };
+
+struct Pending {
+  std::filesystem::path path;  // as named (scene_folder.h)
+  std::string shown;           // the name locations use
+  int depth = 0;
+};
+
+// Queues the files `file` names (see scene_folder.h for the rule). A name inside the scene's
+// folder that leads out of it through a symbolic link fails the packing with the scene
+// builder's message (the bundle cannot show the link, so the farm could not say it).
+bool follow_references(const std::filesystem::path& root, const Pending& file,
+                       const std::string& text, std::vector<Pending>& todo, std::string* error) {
+  ReferenceCollector c;
+  parse_rib(text, file.shown, c);
+  for (const Reference& r : c.refs) {
+    if (c.inline_archives.count(r.name) || std::filesystem::path(r.name).is_absolute())
+      continue;  // an inline archive; or absolute, refused by the scene builder everywhere
+    SceneFile f = resolve_scene_file(root, file.path.parent_path(), r.name);
+    std::error_code ec;
+    if (!f.named_inside || !std::filesystem::is_regular_file(f.path, ec))
+      continue;  // climbing or missing: the scene builder says so, the same everywhere
+    if (!f.inside) {
+      if (error) *error = SceneError(r.loc, "ReadArchive", outside_scene_folder(r.name)).what();
+      return false;
+    }
+    if (file.depth < kMaxArchiveChain) todo.push_back({f.path, f.path.string(), file.depth + 1});
+  }
+  return true;
+}
 
 }  // namespace
 
 bool pack_scene(const std::filesystem::path& scene, PackedBundle& out, std::string* error,
                 long long max_total_bytes) {
   std::error_code ec;
-  std::filesystem::path root = std::filesystem::weakly_canonical(scene, ec).parent_path();
-  std::filesystem::path top = std::filesystem::weakly_canonical(scene, ec);
+  const std::filesystem::path root =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(scene, ec).parent_path(), ec);
+  const std::filesystem::path top = root / scene.filename();
   out = PackedBundle{};
-  std::vector<std::filesystem::path> todo = {top};
+  std::vector<Pending> todo = {{top, scene.string(), 0}};
   std::set<std::filesystem::path> seen;
   long long total = 0;
   while (!todo.empty()) {
-    std::filesystem::path file = todo.back();
+    Pending file = todo.back();
     todo.pop_back();
-    if (!seen.insert(file).second) continue;
-    auto data = read_whole_file(file);
+    if (!seen.insert(file.path).second) continue;
+    if (seen.size() > kMaxFiles) {
+      if (error) *error = "bundle exceeds " + std::to_string(kMaxFiles) + " files";
+      return false;
+    }
+    auto data = read_whole_file(file.path);
     if (!data) {
-      if (error) *error = file.string() + ": cannot read";
+      if (error) *error = file.shown + ": cannot read";
       return false;
     }
     total += static_cast<long long>(data->size());
@@ -49,31 +99,37 @@ bool pack_scene(const std::filesystem::path& scene, PackedBundle& out, std::stri
       if (error) *error = "bundle exceeds " + std::to_string(max_total_bytes) + " bytes";
       return false;
     }
-    std::string rel = std::filesystem::relative(file, root, ec).generic_string();
-    BundleEntry e{rel, sha256_hex(*data), static_cast<long long>(data->size())};
+    BundleEntry e{file.path.lexically_relative(root).generic_string(), sha256_hex(*data),
+                  static_cast<long long>(data->size())};
     out.manifest.files.push_back(e);
     out.blobs[e.digest] = *data;
-    // Follow the archives it names; names that are not files may be inline archives.
     std::string text;
     try {
-      text = read_rib_file(file.string(), 1LL << 31);
+      text = read_rib_file(file.path.string(), 1LL << 31);
     } catch (const std::exception&) {
       continue;
     }
-    ReferenceCollector refs;
-    parse_rib(text, file.string(), refs);
-    for (const std::string& name : refs.names) {
-      std::filesystem::path p(name);
-      if (p.is_absolute()) continue;  // refused by the scene builder with a clear message
-      std::filesystem::path full = std::filesystem::weakly_canonical(file.parent_path() / p, ec);
-      if (ec || !std::filesystem::is_regular_file(full, ec)) continue;
-      auto inside = std::filesystem::relative(full, root, ec);
-      if (ec || inside.empty() || *inside.begin() == "..") continue;  // refused at render time
-      todo.push_back(full);
-    }
+    if (!follow_references(root, file, text, todo, error)) return false;
   }
-  out.manifest.scene = std::filesystem::relative(top, root, ec).generic_string();
+  out.manifest.scene = top.lexically_relative(root).generic_string();
   return true;
+}
+
+// A hard link to the blob when the folders share a file system, else a copy (temp + rename).
+static bool place_blob(const std::filesystem::path& blob, const std::filesystem::path& dst) {
+  std::error_code ec;
+  std::filesystem::create_directories(dst.parent_path(), ec);
+  std::filesystem::path tmp = dst;
+  tmp += ".tmp." + std::to_string(::getpid());
+  std::filesystem::remove(tmp, ec);
+  std::filesystem::create_hard_link(blob, tmp, ec);
+  if (ec) {
+    ec.clear();
+    if (!std::filesystem::copy_file(blob, tmp, ec) || ec) return false;
+  }
+  std::filesystem::rename(tmp, dst, ec);
+  if (ec) std::filesystem::remove(tmp, ec);
+  return !ec;
 }
 
 bool materialize_bundle(const Manifest& m, const BlobStore& store, const std::filesystem::path& dir,
@@ -86,13 +142,14 @@ bool materialize_bundle(const Manifest& m, const BlobStore& store, const std::fi
     std::filesystem::path dst = dir / f.path;
     std::error_code ec;
     if (std::filesystem::is_regular_file(dst, ec)) continue;  // already written (same digest)
-    auto data = store.get(f.digest);
-    if (!data || sha256_hex(*data) != f.digest) {
+    // Blobs were verified against their digests when stored: linked (or copied) as they
+    // are, never read into memory.
+    if (!store.has(f.digest)) {
       if (error) *error = "blob for \"" + f.path + "\" is missing or corrupt";
       return false;
     }
-    if (!write_file_durably(dst, *data)) {
-      if (error) *error = "cannot write " + dst.string();
+    if (!place_blob(store.path_of(f.digest), dst)) {
+      if (error) *error = "cannot write " + f.path;
       return false;
     }
   }

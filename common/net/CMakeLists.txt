@@ -2,6 +2,6 @@
 # server-side TokenGate). Links gRPC; the renderer core does not.
 # Also the HTTP side: /metrics (Prometheus text) and the coordinator's web monitor.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-add_library(reyes_net STATIC transport.cpp prometheus.cpp http_server.cpp)
+add_library(reyes_net STATIC transport.cpp prometheus.cpp http_server.cpp names.cpp)
 target_include_directories(reyes_net PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(reyes_net PUBLIC gRPC::grpc++ OpenSSL::Crypto PkgConfig::HTTPLIB)

@@ -1,6 +1,7 @@
 // SceneBuilder: object instancing (ObjectBegin/End/Instance) and archives (ReadArchive,
 // inline ArchiveBegin/End). Both record requests and replay them on use.
 #include "common/rib/scene_builder.h"
+#include "common/rib/scene_folder.h"
 #include "common/rib/scene_builder_state.h"
 
 namespace reyes {
@@ -70,20 +71,15 @@ void SceneBuilder::ReadArchive(const RibRequest& req) {
         "absolute path \"" + name + "\" refused: archives resolve inside the scene's folder");
   std::filesystem::path base =
       st_->file_stack.empty() ? root_dir_ : st_->file_stack.back().parent_path();
+  SceneFile file = resolve_scene_file(root_dir_, base, name);
+  if (!file.inside) throw SceneError(req.loc, req.name, outside_scene_folder(name));
   std::error_code ec;
-  std::filesystem::path full = std::filesystem::weakly_canonical(base / rel, ec);
-  if (ec) throw SceneError(req.loc, req.name, "cannot resolve \"" + name + "\"");
-  auto inside = std::filesystem::relative(full, root_dir_, ec);
-  if (ec || inside.empty() || *inside.begin() == "..")
-    throw SceneError(
-        req.loc, req.name,
-        "\"" + name + "\" is outside the scene's folder " + root_dir_.string() + "; refused");
-  if (!std::filesystem::is_regular_file(full, ec))
-    throw SceneError(req.loc, req.name,
-                     "archive \"" + name + "\" not found (looked for " + full.string() + ")");
+  if (!std::filesystem::is_regular_file(file.path, ec))
+    throw SceneError(req.loc, req.name, "archive \"" + name + "\" not found (looked for " +
+                                            file.bundle_path + " in the scene's folder)");
   ++st_->archive_depth;
   try {
-    parse_file(full);
+    parse_file(file.path);
   } catch (...) {
     --st_->archive_depth;
     throw;

@@ -268,7 +268,12 @@ void SceneBuilder::parse_file(const std::filesystem::path& path) {
     record_error(e.what());
     return;
   }
-  st_->file_stack.push_back(path);
+  // The top file as named in its folder (see scene_folder.h); archives are named already so.
+  std::error_code ec;
+  std::filesystem::path folder =
+      std::filesystem::weakly_canonical(std::filesystem::absolute(path, ec).parent_path(), ec);
+  bool top = st_->file_stack.empty() && !ec && !path.filename().empty();
+  st_->file_stack.push_back(top ? folder / path.filename() : path);
   parse_rib(text, path.string(), *this);
   st_->file_stack.pop_back();
 }

@@ -156,7 +156,7 @@ static std::string inflate_gzip(const std::string& data, const std::string& path
     out.append(buf, sizeof(buf) - zs.avail_out);
     if (out.size() > max_bytes) {
       inflateEnd(&zs);
-      throw std::runtime_error(path + ": inflated RIB exceeds limit \"maxribbytes\" (" +
+      throw std::runtime_error(path + ": inflated RIB exceeds limit \"ribbytes\" (" +
                                std::to_string(max_bytes) + " bytes)");
     }
     if (rc == Z_OK && zs.avail_in == 0 && zs.avail_out != 0) break;  // truncated input
@@ -176,7 +176,7 @@ std::string read_rib_file(const std::string& path, size_t max_bytes) {
       static_cast<unsigned char>(data[1]) == 0x8b)
     return inflate_gzip(data, path, max_bytes);
   if (data.size() > max_bytes)
-    throw std::runtime_error(path + ": RIB exceeds limit \"maxribbytes\" (" +
+    throw std::runtime_error(path + ": RIB exceeds limit \"ribbytes\" (" +
                              std::to_string(max_bytes) + " bytes)");
   return data;
 }
