@@ -1,6 +1,7 @@
 add_library(reyes_coordinator_lib STATIC
   job_manager.cpp
   job_store.cpp
+  data_dir_guard.cpp
   scene_analysis.cpp
   frame_writer.cpp
   coordinator_service.cpp

@@ -21,6 +21,7 @@ class Server;
 namespace reyes {
 
 class BlobStore;
+class DataDirGuard;
 class FarmServiceImpl;
 class WorkersServiceImpl;
 
@@ -36,6 +37,9 @@ struct CoordinatorConfig {
   // Tiles (temp file + rename) and the database (SQLite WAL) always survive a killed
   // coordinator. fsync = true also survives a machine crash, at one fsync per tile.
   bool fsync = false;
+  // New work (uploads, jobs, tiles) is refused with RESOURCE_EXHAUSTED "data dir full"
+  // while the data dir has this many free bytes or fewer (--min-free-mb).
+  long long min_free_bytes = 32LL << 20;
   // TLS for every connection, and bearer tokens: client_tokens for the Farm service
   // (submit, watch, status, cancel, fetch), worker_tokens for the Workers service.
   ServerTransport transport;
@@ -64,6 +68,7 @@ class Coordinator {
   std::unique_ptr<JobStore> store_;
   std::unique_ptr<JobManager> manager_;
   std::unique_ptr<BlobStore> blobs_;
+  std::unique_ptr<DataDirGuard> guard_;
   std::unique_ptr<FarmServiceImpl> farm_;
   std::unique_ptr<WorkersServiceImpl> workers_;
   std::unique_ptr<grpc::Server> server_;

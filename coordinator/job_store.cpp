@@ -1,5 +1,8 @@
 #include "coordinator/job_store.h"
 
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -7,11 +10,24 @@ namespace reyes {
 
 namespace {
 
+// An SQLite failure with its result code, so a full disk can be told from a bug.
+struct SqliteError : std::runtime_error {
+  int rc;
+  SqliteError(int code, const std::string& what) : std::runtime_error(what), rc(code) {}
+};
+
+// Worth retrying later: the disk (full, I/O error) or another connection holding a lock.
+bool transient(int rc) {
+  int primary = rc & 0xff;
+  return primary == SQLITE_FULL || primary == SQLITE_IOERR || primary == SQLITE_BUSY ||
+         primary == SQLITE_LOCKED || primary == SQLITE_CANTOPEN || primary == SQLITE_PROTOCOL;
+}
+
 struct Stmt {
   sqlite3_stmt* s = nullptr;
   Stmt(sqlite3* db, const char* sql) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s, nullptr) != SQLITE_OK)
-      throw std::runtime_error(std::string("sqlite prepare: ") + sqlite3_errmsg(db));
+    if (int rc = sqlite3_prepare_v2(db, sql, -1, &s, nullptr); rc != SQLITE_OK)
+      throw SqliteError(rc, std::string("sqlite prepare: ") + sqlite3_errmsg(db));
   }
   ~Stmt() { sqlite3_finalize(s); }
   Stmt& bind(int i, const std::string& v) {
@@ -28,8 +44,11 @@ struct Stmt {
   }
   void run(sqlite3* db) {
     int rc = sqlite3_step(s);
-    if (rc != SQLITE_DONE && rc != SQLITE_ROW)
-      throw std::runtime_error(std::string("sqlite step: ") + sqlite3_errmsg(db));
+    if (rc != SQLITE_DONE && rc != SQLITE_ROW) {
+      std::string what = std::string("sqlite step: ") + sqlite3_errmsg(db);
+      sqlite3_reset(s);
+      throw SqliteError(rc, what);
+    }
     sqlite3_reset(s);
     sqlite3_clear_bindings(s);
   }
@@ -77,17 +96,76 @@ JobStore::~JobStore() { sqlite3_close(db_); }
 
 void JobStore::exec(const std::string& sql) {
   char* err = nullptr;
-  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+  if (int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err); rc != SQLITE_OK) {
     std::string m = err ? err : "?";
     sqlite3_free(err);
-    throw std::runtime_error("sqlite: " + m + " in " + sql);
+    throw SqliteError(rc, "sqlite: " + m + " in " + sql);
   }
+}
+
+void JobStore::write_locked(Write w) {
+  pending_.push_back(std::move(w));
+  flush_locked();
+}
+
+bool JobStore::flush_locked() {
+  size_t budget = pending_.size();  // each pass retires one write or stops
+  for (; budget > 0 && !pending_.empty(); --budget) {
+    try {
+      pending_.front()();
+    } catch (const SqliteError& e) {
+      if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      if (last_error_ != e.what())
+        spdlog::error("event=store_write_failed pending={} error=\"{}\"", pending_.size(),
+                      e.what());
+      last_error_ = e.what();
+      if (transient(e.rc)) return false;  // kept: tried again later, in order
+    }
+    pending_.pop_front();
+  }
+  if (pending_.empty() && !last_error_.empty()) {
+    spdlog::info("event=store_recovered");
+    last_error_.clear();
+  }
+  return pending_.empty();
+}
+
+bool JobStore::healthy() const {
+  std::lock_guard lock(mu_);
+  return pending_.empty();
+}
+
+std::string JobStore::last_error() const {
+  std::lock_guard lock(mu_);
+  return last_error_;
+}
+
+size_t JobStore::pending_writes() const {
+  std::lock_guard lock(mu_);
+  return pending_.size();
+}
+
+bool JobStore::retry_pending() {
+  std::lock_guard lock(mu_);
+  return flush_locked();
+}
+
+void JobStore::limit_size(long long max_bytes) {
+  std::lock_guard lock(mu_);
+  long long page = 4096;
+  {
+    Stmt s(db_, "PRAGMA page_size");
+    if (sqlite3_step(s.s) == SQLITE_ROW) page = sqlite3_column_int64(s.s, 0);
+  }
+  const long long pages = max_bytes > 0 ? std::max(1LL, max_bytes / page) : 4294967294LL;
+  sqlite3_exec(db_, ("PRAGMA max_page_count=" + std::to_string(pages)).c_str(), nullptr, nullptr,
+               nullptr);
 }
 
 void JobStore::insert_job(const JobRec& j) {
   std::lock_guard lock(mu_);
-  exec("BEGIN");
-  try {
+  write_locked([this, j] {
+    exec("BEGIN");
     Stmt s(db_, "INSERT OR REPLACE INTO jobs VALUES (?,?,?,?,?,?,?,?,?,?,?)");
     s.bind(1, j.id)
         .bind(2, j.name)
@@ -107,45 +185,47 @@ void JobStore::insert_job(const JobRec& j) {
         b.bind(1, j.id).bind(2, (long long)f).bind(3, (long long)k);
         b.run(db_);
       }
-    exec("COMMIT");
-  } catch (...) {
-    exec("ROLLBACK");
-    throw;
-  }
+    exec("COMMIT");  // a failure here rolls back in flush_locked
+  });
 }
 
 void JobStore::update_job(const JobRec& j) {
   std::lock_guard lock(mu_);
-  Stmt s(db_, "UPDATE jobs SET state=?, error=?, started=?, finished=? WHERE id=?");
-  s.bind(1, (long long)j.state)
-      .bind(2, j.error)
-      .bind(3, j.started)
-      .bind(4, j.finished)
-      .bind(5, j.id);
-  s.run(db_);
+  write_locked([this, state = j.state, error = j.error, started = j.started,
+                finished = j.finished, id = j.id] {
+    Stmt s(db_, "UPDATE jobs SET state=?, error=?, started=?, finished=? WHERE id=?");
+    s.bind(1, (long long)state).bind(2, error).bind(3, started).bind(4, finished).bind(5, id);
+    s.run(db_);
+  });
 }
 
 void JobStore::set_bucket_done(const std::string& job, int frame, int bucket,
                                const std::string& digest) {
   std::lock_guard lock(mu_);
-  Stmt s(db_, "UPDATE buckets SET state=2, digest=? WHERE job=? AND frame=? AND bucket=?");
-  s.bind(1, digest).bind(2, job).bind(3, (long long)frame).bind(4, (long long)bucket);
-  s.run(db_);
+  write_locked([this, job, frame, bucket, digest] {
+    Stmt s(db_, "UPDATE buckets SET state=2, digest=? WHERE job=? AND frame=? AND bucket=?");
+    s.bind(1, digest).bind(2, job).bind(3, (long long)frame).bind(4, (long long)bucket);
+    s.run(db_);
+  });
 }
 
 void JobStore::set_bucket_attempts(const std::string& job, int frame, int bucket, int attempts) {
   std::lock_guard lock(mu_);
-  Stmt s(db_, "UPDATE buckets SET attempts=? WHERE job=? AND frame=? AND bucket=?");
-  s.bind(1, (long long)attempts).bind(2, job).bind(3, (long long)frame).bind(4, (long long)bucket);
-  s.run(db_);
+  write_locked([this, job, frame, bucket, attempts] {
+    Stmt s(db_, "UPDATE buckets SET attempts=? WHERE job=? AND frame=? AND bucket=?");
+    s.bind(1, (long long)attempts).bind(2, job).bind(3, (long long)frame).bind(4, (long long)bucket);
+    s.run(db_);
+  });
 }
 
 void JobStore::set_frame_written(const std::string& job, int frame,
                                  const std::vector<std::string>& outputs) {
   std::lock_guard lock(mu_);
-  Stmt s(db_, "INSERT OR REPLACE INTO frames VALUES (?,?,?)");
-  s.bind(1, job).bind(2, (long long)frame).bind(3, join_lines(outputs));
-  s.run(db_);
+  write_locked([this, job, frame, text = join_lines(outputs)] {
+    Stmt s(db_, "INSERT OR REPLACE INTO frames VALUES (?,?,?)");
+    s.bind(1, job).bind(2, (long long)frame).bind(3, text);
+    s.run(db_);
+  });
 }
 
 std::vector<JobStore::StoredJob> JobStore::load_all() {

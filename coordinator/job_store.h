@@ -1,9 +1,17 @@
 #pragma once
 // Durable coordinator state in SQLite: jobs and bucket states. Every change is committed
 // before the caller acknowledges it. Tiles themselves live in files (TileFiles).
+//
+// Writes never throw. One that fails (SQLITE_FULL on a full disk, an I/O error) is kept,
+// in order with every later write, and tried again by the next write or retry_pending()
+// until it goes through; meanwhile healthy() is false and the caller's in-memory state is
+// the truth. A write SQLite refuses for any other reason (a bug, not the disk) is logged
+// and dropped so it cannot hold the queue.
 #include <sqlite3.h>
 
+#include <deque>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -40,10 +48,25 @@ class JobStore {
   };
   std::vector<StoredJob> load_all();
 
+  // False while some write waits to be retried (the data dir was full, say).
+  bool healthy() const;
+  std::string last_error() const;
+  size_t pending_writes() const;
+  // Tries the waiting writes again, in order; true when none is left.
+  bool retry_pending();
+  // Caps the database at about max_bytes (0: no cap); a write past the cap fails as it
+  // would on a full disk (SQLITE_FULL). For tests, and for operators who want a bound.
+  void limit_size(long long max_bytes);
+
  private:
+  using Write = std::function<void()>;  // runs under mu_; throws on an SQLite error
   void exec(const std::string& sql);
+  void write_locked(Write w);
+  bool flush_locked();
   sqlite3* db_ = nullptr;
-  std::mutex mu_;
+  mutable std::mutex mu_;
+  std::deque<Write> pending_;  // failed writes and those after them, oldest first
+  std::string last_error_;
 };
 
 }  // namespace reyes

@@ -31,6 +31,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   app.add_flag("--fsync", cfg.fsync,
                "fsync every tile and commit: survive a machine crash, not only a killed process");
+  long long min_free_mb = cfg.min_free_bytes >> 20;
+  app.add_option("--min-free-mb", min_free_mb,
+                 "refuse new work (uploads, jobs, tiles) with \"data dir full\" while the data "
+                 "dir has this many MiB free or fewer; status and fetch go on")
+      ->capture_default_str()
+      ->check(CLI::Range(0LL, 1LL << 30));
   std::string port_file;
   app.add_option("--port-file", port_file, "write the chosen port to this file once listening");
   app.add_option("--http", cfg.http_listen,
@@ -68,6 +74,7 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%H:%M:%S.%e] [coordinator] %^%l%$ %v");
   spdlog::set_level(spdlog::level::from_str(log_level));
   cfg.data_dir = data_dir;
+  cfg.min_free_bytes = min_free_mb << 20;
   cfg.scheduler.worker_timeout_seconds = std::max(15.0, cfg.scheduler.lease_seconds * 3);
   reyes::Coordinator coord(cfg);
   std::string err;

@@ -30,6 +30,11 @@ add_executable(job_manager_test job_manager_test.cpp)
 target_link_libraries(job_manager_test PRIVATE reyes_coordinator_lib GTest::gtest_main)
 gtest_discover_tests(job_manager_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
+# The job store on a full disk (writes wait, in order, and go through when space returns).
+add_executable(job_store_test job_store_test.cpp)
+target_link_libraries(job_store_test PRIVATE reyes_coordinator_lib GTest::gtest_main)
+gtest_discover_tests(job_store_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
 # Hostile input at the edges (tests/security): names, client output paths, coordinator texts
 # and pages, the scene-folder rule on both render paths; and real processes.
 add_executable(security_units_test security/names_test.cpp security/output_folder_test.cpp
@@ -48,6 +53,16 @@ add_test(NAME farm_processes
          COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.py
                  $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(farm_processes PROPERTIES TIMEOUT 1500)
+# Issue 14: a full data dir (a real tmpfs when it can be mounted, else the reserve flag)
+# refuses new work with "data dir full", keeps status and fetch, resumes by itself; blobs
+# stream (three concurrent 200 MiB uploads keep the coordinator's peak memory small);
+# declared sizes are held to the bytes received. upload_tool is its bare gRPC client.
+add_executable(upload_tool farm/upload_tool.cpp)
+target_link_libraries(upload_tool PRIVATE reyes_core reyes_proto)
+add_test(NAME farm_disk_full
+         COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/disk_full_test.py
+                 $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes $<TARGET_FILE:upload_tool>)
+set_tests_properties(farm_disk_full PROPERTIES TIMEOUT 300)
 
 # The error-against-time tool (bench/error_vs_time.py) in its quick mode. It plots with
 # Debian's matplotlib, so it runs under the system Python.
