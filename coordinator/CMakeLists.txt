@@ -3,6 +3,9 @@ add_library(reyes_coordinator_lib STATIC
   job_store.cpp
   data_dir_guard.cpp
   scene_analysis.cpp
+  scene_analyzer.cpp
+  analysis_child.cpp
+  frame_summary.cpp
   frame_writer.cpp
   coordinator_service.cpp
   monitor.cpp

@@ -10,7 +10,9 @@
 #include "coordinator/coordinator_service.h"
 #include "coordinator/data_dir_guard.h"
 #include "coordinator/frame_writer.h"
+#include "coordinator/client_text.h"
 #include "coordinator/scene_analysis.h"
+#include "coordinator/scene_analyzer.h"
 
 namespace reyes {
 
@@ -35,25 +37,10 @@ bool Coordinator::start(std::string* error) {
   blobs_ = std::make_unique<BlobStore>(cfg_.data_dir / "blobs");
   guard_ = std::make_unique<DataDirGuard>(cfg_.data_dir, cfg_.min_free_bytes, store_.get());
   manager_ = std::make_unique<JobManager>(cfg_.scheduler, store_.get(), wall_now, cfg_.version);
-  // Resume what a previous run left: finished buckets keep their tiles.
-  for (const auto& stored : store_->load_all()) {
-    std::string key = sha256_hex(stored.job.manifest.serialize()).substr(0, 24);
-    SceneAnalysis a = analyze_bundle(stored.job.manifest, *blobs_, cfg_.data_dir / "scenes" / key);
-    JobStore::StoredJob checked = stored;
-    for (auto& b : checked.buckets) {
-      // A bucket counts as done only if its tile is really there (a machine crash without
-      // --fsync may lose the last tiles): otherwise it is rendered again.
-      std::error_code ec;
-      if (b.state == int(BucketState::Done) &&
-          !std::filesystem::is_regular_file(
-              tile_path(cfg_.data_dir, stored.job.id, b.frame, b.bucket, b.digest), ec))
-        b.state = int(BucketState::Pending);
-    }
-    manager_->restore(checked, std::move(a.frames), job_finished(stored.job.state) ? "" : a.error);
-    if (!job_finished(stored.job.state)) spdlog::info("event=job_resumed job={}", stored.job.id);
-  }
+  analyzer_ = std::make_unique<SceneAnalyzer>(cfg_.data_dir, cfg_.analysis);
+  for (const auto& stored : store_->load_all()) restore_job(stored);
   farm_ = std::make_unique<FarmServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &stopping_,
-                                            &counters_, guard_.get());
+                                            &counters_, guard_.get(), analyzer_.get());
   workers_ = std::make_unique<WorkersServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &counters_,
                                                   guard_.get());
   if (!cfg_.http_listen.empty()) {
@@ -88,7 +75,53 @@ bool Coordinator::start(std::string* error) {
                cfg_.transport.tls_client_ca_file.empty() ? "" : ", client certificates required",
                cfg_.client_tokens.enabled() ? "bearer tokens required" : "no tokens",
                cfg_.data_dir.string());
+  warn_if_open(cfg_);
   return true;
+}
+
+bool listens_beyond_loopback(const std::string& listen) {
+  std::string host = listen.substr(0, listen.rfind(':'));
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
+  return !(host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0);
+}
+
+void warn_if_open(const CoordinatorConfig& cfg) {
+  if (!listens_beyond_loopback(cfg.listen)) return;
+  const bool clients = cfg.client_tokens.enabled(), workers = cfg.worker_tokens.enabled();
+  if (clients && workers) return;
+  spdlog::warn(
+      "SECURITY: listening on {} beyond loopback without {}: anyone who can reach this port "
+      "can {}. Give --token-file and --worker-token-file (and TLS) on a shared network; see "
+      "the README's security section.",
+      cfg.listen,
+      !clients && !workers ? "client or worker tokens" : (clients ? "worker tokens" : "client tokens"),
+      !workers ? "register as a worker, return forged tiles for the buckets it leases and "
+                 "fail jobs with its scene reports"
+               : "submit, cancel and fetch any job");
+}
+
+// Resumes what a previous run left: finished buckets keep their tiles. The scene's
+// analysis comes from the cache; a finished job is never analysed again.
+void Coordinator::restore_job(const JobStore::StoredJob& stored) {
+  const bool finished = job_finished(stored.job.state);
+  std::optional<SceneAnalysis> a = finished ? analyzer_->cached(stored.job.manifest)
+                                            : analyzer_->analyze(stored.job.manifest,
+                                                                 stored.job.bucket_size);
+  if (!a) a = SceneAnalysis{};
+  JobStore::StoredJob checked = stored;
+  for (auto& b : checked.buckets) {
+    // A bucket counts as done only if its tile is really there (a machine crash without
+    // --fsync may lose the last tiles): otherwise it is rendered again.
+    std::error_code ec;
+    if (b.state == int(BucketState::Done) &&
+        !std::filesystem::is_regular_file(
+            tile_path(cfg_.data_dir, stored.job.id, b.frame, b.bucket, b.digest), ec))
+      b.state = int(BucketState::Pending);
+  }
+  manager_->restore(checked, std::move(a->frames),
+                    finished ? "" : without_data_dir(a->error, cfg_.data_dir));
+  if (!finished) spdlog::info("event=job_resumed job={}", stored.job.id);
 }
 
 void Coordinator::background_loop() {

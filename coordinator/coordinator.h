@@ -13,6 +13,7 @@
 #include "coordinator/farm_counters.h"
 #include "coordinator/job_manager.h"
 #include "coordinator/monitor.h"
+#include "coordinator/scene_analyzer.h"
 
 namespace grpc {
 class Server;
@@ -46,7 +47,14 @@ struct CoordinatorConfig {
   TokenGate client_tokens, worker_tokens;
   // host:port for /metrics and the web monitor; empty: no HTTP.
   std::string http_listen;
+  // Caps on scene analysis (memory, time, buckets) that a scene cannot raise.
+  AnalysisCaps analysis;
 };
+
+// True unless `listen` (host:port) is a loopback address.
+bool listens_beyond_loopback(const std::string& listen);
+// Warns loudly at start when the coordinator is reachable beyond loopback without tokens.
+void warn_if_open(const CoordinatorConfig& cfg);
 
 class Coordinator {
  public:
@@ -63,12 +71,14 @@ class Coordinator {
 
  private:
   void background_loop();
+  void restore_job(const JobStore::StoredJob& stored);
 
   CoordinatorConfig cfg_;
   std::unique_ptr<JobStore> store_;
   std::unique_ptr<JobManager> manager_;
   std::unique_ptr<BlobStore> blobs_;
   std::unique_ptr<DataDirGuard> guard_;
+  std::unique_ptr<SceneAnalyzer> analyzer_;
   std::unique_ptr<FarmServiceImpl> farm_;
   std::unique_ptr<WorkersServiceImpl> workers_;
   std::unique_ptr<grpc::Server> server_;

@@ -97,7 +97,7 @@ void to_proto(const JobRec& j, int workers_busy, double now, v1::JobStatus* out)
   for (const auto& f : j.frames) {
     auto* fp = out->add_frames();
     fp->set_frame(f.spec.number);
-    fp->set_buckets_total(static_cast<int>(f.buckets.size()));
+    fp->set_buckets_total(f.bucket_total());
     fp->set_buckets_done(f.done);
     fp->set_width(f.spec.image.width());
     fp->set_height(f.spec.image.height());
@@ -193,8 +193,9 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobR
   if (req->bucket_size() < 0 || req->bucket_size() > 4096)
     return Status(StatusCode::INVALID_ARGUMENT, "bucket size must be in [0, 4096]");
   if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;
-  std::string key = sha256_hex(m.serialize()).substr(0, 24);
-  SceneAnalysis a = analyze_bundle(m, *blobs_, cfg_->data_dir / "scenes" / key);
+  SceneAnalysis a =
+      analyzer_ ? analyzer_->analyze(m, req->bucket_size())
+                : analyze_bundle(m, *blobs_, cfg_->data_dir / "scenes" / SceneAnalyzer::key_of(m));
   // A bundle that could not be unpacked for lack of space is no scene error.
   if (!a.error.empty())
     if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;

@@ -18,13 +18,14 @@ class FarmServiceImpl final : public reyes::v1::Farm::Service {
   // guard (may be null): refuses new work while the data dir is full.
   FarmServiceImpl(JobManager* jobs, BlobStore* blobs, const CoordinatorConfig* cfg,
                   const std::atomic<bool>* stopping, FarmCounters* counters,
-                  const DataDirGuard* guard = nullptr)
+                  const DataDirGuard* guard = nullptr, SceneAnalyzer* analyzer = nullptr)
       : jobs_(jobs),
         blobs_(blobs),
         cfg_(cfg),
         stopping_(stopping),
         counters_(counters),
-        guard_(guard) {}
+        guard_(guard),
+        analyzer_(analyzer) {}
 
   grpc::Status FindMissingBlobs(grpc::ServerContext*, const v1::FindMissingBlobsRequest*,
                                 v1::FindMissingBlobsResponse*) override;
@@ -49,6 +50,7 @@ class FarmServiceImpl final : public reyes::v1::Farm::Service {
   const std::atomic<bool>* stopping_;
   FarmCounters* counters_;
   const DataDirGuard* guard_;
+  SceneAnalyzer* analyzer_;  // null: analysed in this process, without caps (tests)
 };
 
 class WorkersServiceImpl final : public reyes::v1::Workers::Service {

@@ -38,18 +38,21 @@ JobRec* JobManager::find_locked(const std::string& id) {
   return nullptr;
 }
 
+static void apply_overrides(FrameSpec& spec, int bucket_size, const std::string& output_override) {
+  if (bucket_size > 0) spec.bucket_w = spec.bucket_h = bucket_size;
+  if (output_override.empty()) return;
+  // Like `reyes render -o`: the first display goes to this name, its format by extension.
+  if (spec.options.displays.empty())
+    spec.options.displays.push_back(DisplaySpec{"", "file", "rgba", {}, {}});
+  spec.options.displays[0].name = output_override;
+  spec.options.displays[0].type = "file";
+}
+
 static std::vector<FrameRec> make_frames(std::vector<FrameSpec> specs, int bucket_size,
                                          const std::string& output_override) {
   std::vector<FrameRec> frames;
   for (auto& spec : specs) {
-    if (bucket_size > 0) spec.bucket_w = spec.bucket_h = bucket_size;
-    if (!output_override.empty()) {
-      // Like `reyes render -o`: the first display goes to this name, its format by extension.
-      if (spec.options.displays.empty())
-        spec.options.displays.push_back(DisplaySpec{"", "file", "rgba", {}, {}});
-      spec.options.displays[0].name = output_override;
-      spec.options.displays[0].type = "file";
-    }
+    apply_overrides(spec, bucket_size, output_override);
     FrameRec f;
     f.spec = std::move(spec);
     for (const PixelRect& r : make_buckets(f.spec.image, f.spec.bucket_w, f.spec.bucket_h)) {
@@ -58,6 +61,31 @@ static std::vector<FrameRec> make_frames(std::vector<FrameSpec> specs, int bucke
       f.buckets.push_back(std::move(b));
     }
     frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+// A finished job's frames: what status and fetch need, no bucket records (a finished job of
+// millions of buckets costs nothing after a restart). Without an analysis (an older data
+// dir) the written frames' outputs stay fetchable.
+static std::vector<FrameRec> finished_frames(
+    std::vector<FrameSpec> specs, const JobRec& j,
+    const std::vector<std::pair<int, std::vector<std::string>>>& written) {
+  std::vector<FrameRec> frames(specs.size());
+  for (size_t i = 0; i < specs.size(); ++i) {
+    apply_overrides(specs[i], j.bucket_size, j.output_override);
+    frames[i].spec = std::move(specs[i]);
+  }
+  for (const auto& [f, outs] : written) {
+    if (f < 0 || f >= 100000) continue;
+    if (f >= (int)frames.size()) frames.resize(f + 1);
+    auto& fr = frames[f];
+    fr.written = true;
+    fr.outputs = outs;
+    const auto& s = fr.spec;
+    const long long bw = std::max(1, s.bucket_w), bh = std::max(1, s.bucket_h);
+    fr.done = static_cast<int>(std::min<long long>(
+        ((s.image.width() + bw - 1) / bw) * ((s.image.height() + bh - 1) / bh), 1 << 30));
   }
   return frames;
 }
@@ -119,13 +147,7 @@ void JobManager::restore(const JobStore::StoredJob& stored, std::vector<FrameSpe
       }
     if (!error.empty()) fail_job_locked(j, "scene cannot be loaded again after restart: " + error);
   } else {
-    j.frames = make_frames(std::move(frames), j.bucket_size, j.output_override);
-    for (const auto& [f, outs] : stored.written_frames)
-      if (f >= 0 && f < (int)j.frames.size()) {
-        j.frames[f].written = true;
-        j.frames[f].outputs = outs;
-        j.frames[f].done = static_cast<int>(j.frames[f].buckets.size());
-      }
+    j.frames = finished_frames(std::move(frames), j, stored.written_frames);
   }
   jobs_.push_back(std::move(j));
   touch_locked();

@@ -41,9 +41,10 @@ struct FrameSpec {
 struct FrameRec {
   FrameSpec spec;
   std::vector<BucketRec> buckets;
-  int done = 0;
+  int done = 0;  // a finished job restored after a restart keeps only this count, no buckets
   bool written = false;
   std::vector<std::string> outputs;  // output names in Display order
+  int bucket_total() const { return buckets.empty() ? done : static_cast<int>(buckets.size()); }
 };
 
 struct JobRec {

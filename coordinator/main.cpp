@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "coordinator/analysis_child.h"
 #include "coordinator/coordinator.h"
 
 namespace {
@@ -15,6 +16,7 @@ void on_signal(int s) { g_signal = s; }
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (int rc = 0; reyes::run_analysis_child_if_asked(argc, argv, &rc)) return rc;
   CLI::App app{"reyes-coordinator: the render farm's coordinator"};
   reyes::CoordinatorConfig cfg;
   std::string data_dir;
@@ -37,6 +39,23 @@ int main(int argc, char** argv) {
                  "dir has this many MiB free or fewer; status and fetch go on")
       ->capture_default_str()
       ->check(CLI::Range(0LL, 1LL << 30));
+  app.add_option("--max-buckets-per-frame", cfg.analysis.max_buckets_per_frame,
+                 "refuse a scene whose frame has more buckets (a scene cannot raise this)")
+      ->capture_default_str()
+      ->check(CLI::Range(1LL, 1LL << 30));
+  app.add_option("--max-buckets-per-job", cfg.analysis.max_buckets_per_job,
+                 "refuse a scene whose frames have more buckets in all")
+      ->capture_default_str()
+      ->check(CLI::Range(1LL, 1LL << 32));
+  long long analysis_mb = cfg.analysis.memory_bytes >> 20;
+  app.add_option("--analysis-memory-mb", analysis_mb,
+                 "memory cap of the process that analyses a submitted scene")
+      ->capture_default_str()
+      ->check(CLI::Range(64LL, 1LL << 22));
+  app.add_option("--analysis-seconds", cfg.analysis.seconds,
+                 "CPU time cap of the process that analyses a submitted scene")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 86400.0));
   std::string port_file;
   app.add_option("--port-file", port_file, "write the chosen port to this file once listening");
   app.add_option("--http", cfg.http_listen,
@@ -75,6 +94,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
   cfg.data_dir = data_dir;
   cfg.min_free_bytes = min_free_mb << 20;
+  cfg.analysis.memory_bytes = analysis_mb << 20;
   cfg.scheduler.worker_timeout_seconds = std::max(15.0, cfg.scheduler.lease_seconds * 3);
   reyes::Coordinator coord(cfg);
   std::string err;

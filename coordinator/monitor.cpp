@@ -59,6 +59,9 @@ std::string Monitor::metrics() const {
       {{"state=\"pending\"", pending}, {"state=\"leased\"", leased}, {"state=\"done\"", done}});
   write_metric(out, "reyes_leases", "gauge", "Leases held by workers now.",
                {{"", double(jobs_->active_leases())}});
+  write_metric(out, "reyes_leases_expired_total", "counter",
+               "Leases that expired without their tiles (buckets back to the queue).",
+               {{"", double(jobs_->leases_expired_total())}});
   const auto workers = jobs_->workers();
   double suspect = 0, cores = 0;
   for (const auto& w : workers) {
@@ -101,7 +104,7 @@ std::string Monitor::status_json() const {
       out += (f ? ", " : "") + std::string("{\"index\": ") + std::to_string(f) +
              ", \"number\": " + std::to_string(fr.spec.number) +
              ", \"done\": " + std::to_string(fr.done) +
-             ", \"total\": " + std::to_string(fr.buckets.size()) +
+             ", \"total\": " + std::to_string(fr.bucket_total()) +
              ", \"width\": " + std::to_string(fr.spec.image.width()) +
              ", \"height\": " + std::to_string(fr.spec.image.height()) +
              ", \"written\": " + (fr.written ? "true" : "false") + "}";

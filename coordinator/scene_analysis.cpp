@@ -11,6 +11,7 @@ SceneAnalysis analyze_bundle(const Manifest& manifest, const BlobStore& blobs,
   std::string err;
   if (!materialize_bundle(manifest, blobs, work_dir, &err)) {
     out.error = err;
+    out.unpacked = false;
     return out;
   }
   Diagnostics diag;

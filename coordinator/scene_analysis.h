@@ -13,6 +13,7 @@ namespace reyes {
 struct SceneAnalysis {
   std::vector<FrameSpec> frames;
   std::string error;  // all scene errors, one per line; empty on success
+  bool unpacked = true;  // false: the bundle could not be unpacked (not the scene's fault)
 };
 
 SceneAnalysis analyze_bundle(const Manifest& manifest, const BlobStore& blobs,

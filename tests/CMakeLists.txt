@@ -38,7 +38,8 @@ gtest_discover_tests(job_store_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 # Hostile input at the edges (tests/security): names, client output paths, coordinator texts
 # and pages, the scene-folder rule on both render paths; and real processes.
 add_executable(security_units_test security/names_test.cpp security/output_folder_test.cpp
-               security/coordinator_edge_test.cpp security/scene_folder_test.cpp)
+               security/coordinator_edge_test.cpp security/scene_folder_test.cpp
+               security/list_pages_test.cpp)
 target_link_libraries(security_units_test PRIVATE reyes_cli_lib GTest::gtest_main)
 gtest_discover_tests(security_units_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
 
@@ -53,6 +54,15 @@ add_test(NAME farm_processes
          COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.py
                  $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(farm_processes PROPERTIES TIMEOUT 1500)
+# Issue 14 item 4: scenes that raise their own limits are analysed in a capped child process;
+# the coordinator stays small and a restart does not analyse them again. Not in sanitizer
+# builds: their shadow memory needs an unlimited address space, so the memory cap is off.
+if(NOT REYES_SANITIZE AND NOT REYES_TSAN)
+  add_test(NAME farm_scene_caps
+           COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/scene_caps_test.py
+                   $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
+  set_tests_properties(farm_scene_caps PROPERTIES TIMEOUT 300)
+endif()
 # Issue 14: a full data dir (a real tmpfs when it can be mounted, else the reserve flag)
 # refuses new work with "data dir full", keeps status and fetch, resumes by itself; blobs
 # stream (three concurrent 200 MiB uploads keep the coordinator's peak memory small);
@@ -63,6 +73,12 @@ add_test(NAME farm_disk_full
          COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/disk_full_test.py
                  $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes $<TARGET_FILE:upload_tool>)
 set_tests_properties(farm_disk_full PROPERTIES TIMEOUT 300)
+# Issue 14: many small jobs on many workers at once (no lease may expire, same bytes as
+# --local), and a job failed by lease expiry while its other leases are held (no crash).
+add_test(NAME farm_load
+         COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/load_test.py
+                 $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
+set_tests_properties(farm_load PROPERTIES TIMEOUT 600)
 
 # The error-against-time tool (bench/error_vs_time.py) in its quick mode. It plots with
 # Debian's matplotlib, so it runs under the system Python.

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "common/reyes/frame_renderer.h"
+#include "coordinator/coordinator.h"
 
 namespace reyes {
 namespace {
@@ -277,6 +278,16 @@ TEST_F(Fixture, BucketSizeOverride) {
   std::string job = jm->submit("j", 0, {}, 32, frames(1, 64, 64, 16), "");
   EXPECT_EQ(jm->job(job)->frames[0].buckets.size(), 4u);
   EXPECT_EQ(make_buckets({0, 0, 70, 20}, 32, 16).size(), 6u);
+}
+
+TEST(Coordinator, KnowsWhenItListensBeyondLoopback) {
+  EXPECT_FALSE(listens_beyond_loopback("127.0.0.1:7070"));
+  EXPECT_FALSE(listens_beyond_loopback("127.3.4.5:0"));
+  EXPECT_FALSE(listens_beyond_loopback("localhost:7070"));
+  EXPECT_FALSE(listens_beyond_loopback("[::1]:7070"));
+  EXPECT_TRUE(listens_beyond_loopback("0.0.0.0:7070"));
+  EXPECT_TRUE(listens_beyond_loopback("[::]:7070"));
+  EXPECT_TRUE(listens_beyond_loopback("10.1.2.3:7070"));
 }
 
 TEST(JobStore, RestartKeepsFinishedBuckets) {

@@ -1,0 +1,71 @@
+#include "coordinator/analysis_child.h"
+
+#include <sys/resource.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include "common/bundle/blob_store.h"
+#include "coordinator/frame_summary.h"
+
+namespace reyes {
+
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;  // their shadow memory needs an unlimited address space
+#else
+constexpr bool kSanitized = false;
+#endif
+
+void cap(int resource, unsigned long long value) {
+  rlimit r{static_cast<rlim_t>(value), static_cast<rlim_t>(value)};
+  setrlimit(resource, &r);
+}
+
+int analyse(const std::filesystem::path& data_dir, const std::string& key) {
+  const std::filesystem::path base = data_dir / "scenes" / key;
+  auto text = read_whole_file(base.string() + ".manifest");
+  Manifest m;
+  std::string err;
+  if (!text || !Manifest::parse(*text, m, &err)) {
+    std::fprintf(stderr, "scene analysis: cannot read the manifest of %s\n", key.c_str());
+    return 2;
+  }
+  BlobStore blobs(data_dir / "blobs");
+  SceneAnalysis a = analyze_bundle(m, blobs, base);
+  // The scene builder reports an allocation that failed under the cap as a scene error;
+  // it is the cap's, and not cached (the coordinator may allow more another time).
+  if (a.error.find("std::bad_alloc") != std::string::npos) return 3;
+  if (!a.unpacked) {
+    std::fprintf(stderr, "scene analysis: %s\n", a.error.c_str());
+    return 2;  // not the scene's fault: nothing is cached
+  }
+  if (!write_file_durably(base.string() + ".analysis", encode_analysis(a), false)) return 2;
+  return 0;
+}
+
+}  // namespace
+
+bool run_analysis_child_if_asked(int argc, char** argv, int* rc) {
+  if (argc < 2 || std::strcmp(argv[1], kAnalysisChildArg) != 0) return false;
+  if (argc != 6) {
+    std::fprintf(stderr, "usage: %s %s DATA_DIR KEY MEMORY_BYTES CPU_SECONDS\n", argv[0],
+                 kAnalysisChildArg);
+    *rc = 64;
+    return true;
+  }
+  if (!kSanitized) cap(RLIMIT_AS, std::stoull(argv[4]));
+  cap(RLIMIT_CPU, std::stoull(argv[5]));
+  try {
+    *rc = analyse(argv[2], argv[3]);
+  } catch (const std::exception& e) {  // out of memory under the cap lands here
+    std::fprintf(stderr, "scene analysis: %s\n", e.what());
+    *rc = 3;
+  }
+  return true;
+}
+
+}  // namespace reyes

@@ -1,0 +1,157 @@
+#include "coordinator/frame_summary.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace reyes {
+
+namespace {
+
+constexpr const char* kMagic = "reyes-analysis 1";
+
+// Percent-encodes every byte that is not printable ASCII, and '%' itself, so a field is
+// one token without spaces.
+std::string escape(const std::string& s) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (c > 0x20 && c < 0x7f && c != '%') {
+      out += static_cast<char>(c);
+    } else {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02x", c);
+      out += buf;
+    }
+  }
+  return out.empty() ? "%" : out;  // "%" alone: the empty string
+}
+
+bool unescape(const std::string& s, std::string* out) {
+  out->clear();
+  if (s == "%") return true;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] != '%') {
+      *out += s[i];
+      continue;
+    }
+    if (i + 2 >= s.size()) return false;
+    unsigned v = 0;
+    if (std::sscanf(s.substr(i + 1, 2).c_str(), "%2x", &v) != 1) return false;
+    *out += static_cast<char>(v);
+    i += 2;
+  }
+  return true;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+void put_quantize(std::ostringstream& o, const QuantizeSpec& q) {
+  o << ' ' << num(q.one) << ' ' << num(q.min) << ' ' << num(q.max) << ' ' << num(q.dither);
+}
+
+bool get_quantize(std::istringstream& in, QuantizeSpec* q) {
+  return static_cast<bool>(in >> q->one >> q->min >> q->max >> q->dither);
+}
+
+void put_frame(std::ostringstream& o, const FrameSpec& f) {
+  const Options& opt = f.options;
+  o << "frame " << f.number << ' ' << f.image.x0 << ' ' << f.image.y0 << ' ' << f.image.x1 << ' '
+    << f.image.y1 << ' ' << f.bucket_w << ' ' << f.bucket_h << ' ' << num(opt.gain) << ' '
+    << num(opt.gamma);
+  put_quantize(o, opt.quantize_rgba);
+  o << '\n';
+  for (const DisplaySpec& d : opt.displays) {
+    o << "display " << escape(d.name) << ' ' << escape(d.type) << ' ' << escape(d.mode) << ' '
+      << (d.quantize ? 1 : 0);
+    put_quantize(o, d.quantize.value_or(QuantizeSpec{}));
+    o << '\n';
+    for (const auto& [k, v] : d.string_params) o << "param " << escape(k) << ' ' << escape(v) << '\n';
+  }
+}
+
+bool get_frame(std::istringstream& in, FrameSpec* f) {
+  Options& opt = f->options;
+  if (!(in >> f->number >> f->image.x0 >> f->image.y0 >> f->image.x1 >> f->image.y1 >>
+        f->bucket_w >> f->bucket_h >> opt.gain >> opt.gamma))
+    return false;
+  opt.frame_number = f->number;
+  opt.limits.bucket_w = f->bucket_w;
+  opt.limits.bucket_h = f->bucket_h;
+  return get_quantize(in, &opt.quantize_rgba);
+}
+
+bool get_display(std::istringstream& in, DisplaySpec* d) {
+  std::string name, type, mode;
+  int has_q = 0;
+  QuantizeSpec q;
+  if (!(in >> name >> type >> mode >> has_q) || !get_quantize(in, &q)) return false;
+  if (!unescape(name, &d->name) || !unescape(type, &d->type) || !unescape(mode, &d->mode))
+    return false;
+  if (has_q) d->quantize = q;
+  return true;
+}
+
+bool get_param(std::istringstream& in, DisplaySpec* d) {
+  std::string k, v, key, value;
+  if (!(in >> k >> v) || !unescape(k, &key) || !unescape(v, &value)) return false;
+  d->string_params[key] = value;
+  return true;
+}
+
+// One line of the body into `a`; false when it is malformed.
+bool get_line(const std::string& line, SceneAnalysis* a) {
+  std::istringstream in(line);
+  std::string kind;
+  in >> kind;
+  if (kind == "error") {
+    std::string e;
+    return (in >> e) && unescape(e, &a->error);
+  }
+  if (kind == "frame") {
+    a->frames.emplace_back();
+    return get_frame(in, &a->frames.back());
+  }
+  if (a->frames.empty()) return false;
+  auto& displays = a->frames.back().options.displays;
+  if (kind == "display") {
+    displays.emplace_back();
+    return get_display(in, &displays.back());
+  }
+  if (kind == "param") return !displays.empty() && get_param(in, &displays.back());
+  return false;
+}
+
+}  // namespace
+
+std::string encode_analysis(const SceneAnalysis& a) {
+  std::ostringstream o;
+  o << kMagic << '\n';
+  if (!a.error.empty()) o << "error " << escape(a.error) << '\n';
+  for (const FrameSpec& f : a.frames) put_frame(o, f);
+  o << "end\n";
+  return o.str();
+}
+
+std::optional<SceneAnalysis> decode_analysis(const std::string& text, std::string* error) {
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || line != kMagic) {
+    if (error) *error = "not a scene analysis";
+    return std::nullopt;
+  }
+  SceneAnalysis a;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line == "end") return a;
+    if (!get_line(line, &a)) {
+      if (error) *error = "scene analysis line " + std::to_string(n) + " is malformed";
+      return std::nullopt;
+    }
+  }
+  if (error) *error = "scene analysis is truncated";
+  return std::nullopt;
+}
+
+}  // namespace reyes
