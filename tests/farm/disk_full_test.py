@@ -115,7 +115,8 @@ def mount_tmpfs(path, mib):
 
 
 def unmount(path):
-    subprocess.run(["umount", path], capture_output=True, timeout=30)
+    if subprocess.run(["umount", path], capture_output=True, timeout=30).returncode != 0:
+        subprocess.run(["umount", "-l", path], capture_output=True, timeout=30)  # still busy
 
 
 def wait_state(farm, job, states, timeout=60):
@@ -237,21 +238,7 @@ def main():
     failed = 0
     try:
         scene = write_scene(top)
-        ref = local_render(top, scene)
-        for name, fn in tests:
-            root = os.path.join(top, name)
-            os.makedirs(root)
-            t0 = time.time()
-            try:
-                fn(root, scene, ref)
-                print(f"ok: {name} ({time.time() - t0:.1f}s)", flush=True)
-            except Exception as e:  # report, clean up, go on
-                failed += 1
-                print(f"FAIL: {name}: {e}", flush=True)
-                for log in sorted(n for n in os.listdir(root) if n.endswith(".log")):
-                    print(f"--- {log} (tail)\n" + "".join(open(os.path.join(root, log)).readlines()[-15:]))
-            finally:
-                stop_all()
+        failed = farm_test.run_tests(tests, top, scene, local_render(top, scene))
     finally:
         stop_all()
         shutil.rmtree(top, ignore_errors=True)

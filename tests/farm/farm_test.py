@@ -407,40 +407,46 @@ def test_wrong_version_is_refused(root, ref):
     assert "does not match coordinator version" in log, log
 
 
+def run_tests(tests, top, *args):
+    """Runs each (name, fn) as fn(root, *args) in its own folder under top: reports ok or FAIL
+    (with the tails of its logs), fails on sanitizer reports in the logs, and ends every
+    process started. Returns the number that failed."""
+    failed = 0
+    for name, fn in tests:
+        root = os.path.join(top, name)
+        os.makedirs(root)
+        t0 = time.time()
+        try:
+            fn(root, *args)
+            stop_all()  # flush the processes' logs, then look for sanitizer reports
+            for log in sorted(os.listdir(root)):
+                if log.endswith(".log"):
+                    check_sanitizers(open(os.path.join(root, log), errors="replace").read(), log)
+            print(f"ok: {name} ({time.time() - t0:.1f}s)", flush=True)
+        except Exception as e:  # report, clean up, go on
+            failed += 1
+            print(f"FAIL: {name}: {e}", flush=True)
+            for log in sorted(os.listdir(root)):
+                if log.endswith(".log"):
+                    print(f"--- {log} (tail)")
+                    print("".join(open(os.path.join(root, log)).readlines()[-15:]))
+        finally:
+            stop_all()
+    return failed
+
+
 def main():
     tests = [(n, f) for n, f in sorted(globals().items()) if n.startswith("test_")]
     if ONLY:
         tests = [(n, f) for n, f in tests if n in ONLY]
     top = tempfile.mkdtemp(prefix="reyes-farm-test-")
-    passed = failed = 0
+    failed = 0
     try:
-        ref = reference(top)
-        for name, fn in tests:
-            root = os.path.join(top, name)
-            os.makedirs(root)
-            t0 = time.time()
-            try:
-                fn(root, ref)
-                stop_all()  # flush the processes' logs, then look for sanitizer reports
-                for log in sorted(os.listdir(root)):
-                    if log.endswith(".log"):
-                        check_sanitizers(open(os.path.join(root, log), errors="replace").read(),
-                                         log)
-                passed += 1
-                print(f"ok: {name} ({time.time() - t0:.1f}s)", flush=True)
-            except Exception as e:  # report, clean up, go on
-                failed += 1
-                print(f"FAIL: {name}: {e}", flush=True)
-                for log in sorted(os.listdir(root)):
-                    if log.endswith(".log"):
-                        print(f"--- {log} (tail)")
-                        print("".join(open(os.path.join(root, log)).readlines()[-15:]))
-            finally:
-                stop_all()
+        failed = run_tests(tests, top, reference(top))
     finally:
         stop_all()
         shutil.rmtree(top, ignore_errors=True)
-    print(f"{passed} passed, {failed} failed")
+    print(f"{len(tests) - failed} passed, {failed} failed")
     return 1 if failed else 0
 
 
