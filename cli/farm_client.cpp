@@ -1,6 +1,7 @@
 #include "cli/farm_client.h"
 
 #include <grpcpp/grpcpp.h>
+#include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <thread>
@@ -170,12 +171,39 @@ bool FarmClient::watch(const std::string& job_id,
     }
     grpc::Status s = reader->Finish();
     if (s.error_code() == grpc::StatusCode::NOT_FOUND) return *error = s.error_message(), false;
+    if (s.error_code() == grpc::StatusCode::UNAUTHENTICATED ||
+        s.error_code() == grpc::StatusCode::PERMISSION_DENIED)
+      return *error = describe(s), false;
+    if (s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED)  // too many watchers
+      return poll(job_id, on_update, final_view, error, give_up_seconds);
     // The coordinator went away (or restarted): try again until it answers.
     double away =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - last_contact).count();
     if (away > give_up_seconds) return *error = "lost the coordinator: " + describe(s), false;
     std::this_thread::sleep_for(std::chrono::duration<double>(backoff));
     backoff = std::min(backoff * 2, 2.0);
+  }
+}
+
+bool FarmClient::poll(const std::string& job_id,
+                      const std::function<void(const JobView&)>& on_update, JobView* final_view,
+                      std::string* error, double give_up_seconds) {
+  spdlog::warn("the coordinator has too many watchers; polling the job's status every second");
+  auto last_contact = std::chrono::steady_clock::now();
+  for (;;) {
+    JobView v;
+    if (get(job_id, &v, error)) {
+      last_contact = std::chrono::steady_clock::now();
+      if (on_update) on_update(v);
+      if (v.finished()) {
+        if (final_view) *final_view = v;
+        return true;
+      }
+    } else if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_contact)
+                   .count() > give_up_seconds) {
+      return false;
+    }
+    std::this_thread::sleep_for(std::chrono::seconds(1));
   }
 }
 

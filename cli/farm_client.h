@@ -44,6 +44,9 @@ class FarmClient {
   // most `give_up_seconds` without contact). `on_update` sees every status.
   bool watch(const std::string& job_id, const std::function<void(const JobView&)>& on_update,
              JobView* final_view, std::string* error, double give_up_seconds = 120);
+  // The same by polling GetJob every second (when the coordinator refuses more watchers).
+  bool poll(const std::string& job_id, const std::function<void(const JobView&)>& on_update,
+            JobView* final_view, std::string* error, double give_up_seconds);
   bool get(const std::string& job_id, JobView* view, std::string* error);
   bool list(std::vector<JobView>* jobs, std::string* error);
   bool cancel(const std::string& job_id, std::string* state, std::string* error);

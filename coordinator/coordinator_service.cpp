@@ -129,14 +129,16 @@ Status FarmServiceImpl::PutBlobs(grpc::ServerContext* ctx,
                                  grpc::ServerReader<v1::BlobChunk>* reader,
                                  v1::PutBlobsResponse* resp) {
   if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
-  if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;
   // Each blob streams to a temp file as it comes (one chunk in memory); a blob the stream
   // leaves unfinished is dropped with its temp file.
   v1::BlobChunk chunk;
   std::unique_ptr<BlobStore::Writer> blob;
   int stored = 0;
   while (reader->Read(&chunk)) {
-    if (!chunk.digest().empty()) blob = blobs_->begin_put(chunk.digest(), cfg_->max_blob_bytes);
+    if (!chunk.digest().empty()) {  // a new blob: is there still room above the reserve?
+      if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;
+      blob = blobs_->begin_put(chunk.digest(), cfg_->max_blob_bytes);
+    }
     if (!blob) return Status(StatusCode::INVALID_ARGUMENT, "blob chunk without a digest");
     if (!blob->write(chunk.data())) return upload_status(*blob, cfg_->data_dir);
     if (!chunk.last()) continue;
@@ -218,6 +220,15 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobR
 Status FarmServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobRequest* req,
                                  grpc::ServerWriter<v1::JobStatus>* writer) {
   if (Status st = cfg_->client_tokens.check(ctx); !st.ok()) return st;
+  // Each watch holds a server thread: their number is capped.
+  struct Slot {
+    std::atomic<int>& n;
+    ~Slot() { --n; }
+  } slot{watchers_};
+  if (++watchers_ > cfg_->max_watchers)
+    return Status(StatusCode::RESOURCE_EXHAUSTED,
+                  "too many clients watching jobs (limit " + std::to_string(cfg_->max_watchers) +
+                      "); poll with `reyes status` or try again later");
   unsigned long long seen = ~0ULL;
   auto last_sent = std::chrono::steady_clock::now();
   // Bounded: ends when the job finishes, the client goes away or the server stops.

@@ -51,6 +51,7 @@ class FarmServiceImpl final : public reyes::v1::Farm::Service {
   FarmCounters* counters_;
   const DataDirGuard* guard_;
   SceneAnalyzer* analyzer_;  // null: analysed in this process, without caps (tests)
+  std::atomic<int> watchers_{0};
 };
 
 class WorkersServiceImpl final : public reyes::v1::Workers::Service {

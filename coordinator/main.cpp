@@ -56,6 +56,10 @@ int main(int argc, char** argv) {
                  "CPU time cap of the process that analyses a submitted scene")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 86400.0));
+  app.add_option("--max-watchers", cfg.max_watchers,
+                 "clients watching jobs at once (each holds a server thread)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   std::string port_file;
   app.add_option("--port-file", port_file, "write the chosen port to this file once listening");
   app.add_option("--http", cfg.http_listen,

@@ -42,6 +42,11 @@ add_executable(security_units_test security/names_test.cpp security/output_folde
                security/list_pages_test.cpp)
 target_link_libraries(security_units_test PRIVATE reyes_cli_lib GTest::gtest_main)
 gtest_discover_tests(security_units_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+find_program(REYES_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME security_client_safety
+         COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/security/client_safety_test.py
+                 $<TARGET_FILE_DIR:reyes>)
+set_tests_properties(security_client_safety PROPERTIES TIMEOUT 300)
 
 add_test(NAME cli_end_to_end
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:reyes> ${PROJECT_SOURCE_DIR}/scenes)
@@ -63,6 +68,15 @@ if(NOT REYES_SANITIZE AND NOT REYES_TSAN)
                    $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
   set_tests_properties(farm_scene_caps PROPERTIES TIMEOUT 300)
 endif()
+# Issue 14 items 7, 8, 12: forged tiles and scene failures from strangers are refused (the job
+# renders to the bytes of --local, no honest worker is marked suspect); watch streams are
+# capped. forge_tool is the stranger.
+add_executable(forge_tool farm/forge_tool.cpp)
+target_link_libraries(forge_tool PRIVATE reyes_core reyes_proto)
+add_test(NAME farm_hostile_worker
+         COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/hostile_worker_test.py
+                 $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes $<TARGET_FILE:forge_tool>)
+set_tests_properties(farm_hostile_worker PROPERTIES TIMEOUT 300)
 # Issue 14: a full data dir (a real tmpfs when it can be mounted, else the reserve flag)
 # refuses new work with "data dir full", keeps status and fetch, resumes by itself; blobs
 # stream (three concurrent 200 MiB uploads keep the coordinator's peak memory small);

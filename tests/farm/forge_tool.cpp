@@ -1,0 +1,101 @@
+// A hostile Workers client for tests/farm/hostile_worker_test.py: it sends what a stranger
+// (or a registered worker without a lease) could send, with a well-formed bright tile.
+//
+//   forge_tool ADDR complete JOB FRAME BUCKET X0 Y0 X1 Y1 [--register]
+//   forge_tool ADDR fail JOB FRAME BUCKET [--register]
+// Without --register the worker id is made up; with it the tool registers first and uses
+// its real id, but takes no lease. Prints "accepted" / "refused CODE reason" and exits 0
+// when the coordinator refused, 1 when it accepted.
+#include <grpcpp/grpcpp.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "common/core/sha256.h"
+#include "common/image/tile_codec.h"
+#include "reyes/v1/farm.grpc.pb.h"
+
+namespace {
+
+using Stub = reyes::v1::Workers::Stub;
+
+std::unique_ptr<grpc::ClientContext> context() {
+  auto ctx = std::make_unique<grpc::ClientContext>();
+  ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(20));
+  return ctx;
+}
+
+std::string worker_id(Stub& stub, bool do_register) {
+  if (!do_register) return "w-forger-never-registered";
+  reyes::v1::RegisterWorkerRequest req;
+  req.set_name("forger");
+  req.set_version(REYES_VERSION);
+  req.set_cores(1);
+  reyes::v1::RegisterWorkerResponse resp;
+  auto ctx = context();
+  if (!stub.RegisterWorker(ctx.get(), req, &resp).ok()) return "";
+  return resp.worker_id();
+}
+
+int report(const grpc::Status& st, bool accepted, const std::string& reason) {
+  if (st.ok() && accepted) {
+    std::printf("accepted\n");
+    return 1;
+  }
+  std::printf("refused %d %s\n", static_cast<int>(st.error_code()),
+              st.ok() ? reason.c_str() : st.error_message().c_str());
+  return 0;
+}
+
+int complete(Stub& stub, const std::string& wid, char** a) {
+  reyes::Tile tile;
+  tile.rect = {std::atoi(a[3]), std::atoi(a[4]), std::atoi(a[5]), std::atoi(a[6])};
+  const size_t n = size_t(tile.rect.width()) * tile.rect.height();
+  tile.rgba.assign(4 * n, 1.0f);  // white: it would show in the image
+  tile.z.assign(n, 1.0f);
+  reyes::v1::CompleteBucketRequest req;
+  req.set_worker_id(wid);
+  req.set_job_id(a[0]);
+  req.set_frame(std::atoi(a[1]));
+  req.set_bucket(std::atoi(a[2]));
+  req.set_tile(reyes::encode_tile(tile));
+  req.set_tile_digest(reyes::sha256_hex(req.tile()));
+  reyes::v1::CompleteBucketResponse resp;
+  auto ctx = context();
+  grpc::Status st = stub.CompleteBucket(ctx.get(), req, &resp);
+  return report(st, resp.accepted(), resp.reason());
+}
+
+int fail(Stub& stub, const std::string& wid, char** a) {
+  reyes::v1::FailBucketRequest req;
+  req.set_worker_id(wid);
+  req.set_job_id(a[0]);
+  req.set_frame(std::atoi(a[1]));
+  req.add_buckets(std::atoi(a[2]));
+  req.set_kind(reyes::v1::FAILURE_SCENE);
+  req.set_message("forged scene failure");
+  reyes::v1::FailBucketResponse resp;
+  auto ctx = context();
+  grpc::Status st = stub.FailBucket(ctx.get(), req, &resp);
+  return report(st, st.ok(), "");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 6) {
+    std::fprintf(stderr, "usage: see the head of forge_tool.cpp\n");
+    return 2;
+  }
+  const bool do_register = std::strcmp(argv[argc - 1], "--register") == 0;
+  auto stub = reyes::v1::Workers::NewStub(
+      grpc::CreateChannel(argv[1], grpc::InsecureChannelCredentials()));
+  const std::string wid = worker_id(*stub, do_register);
+  if (wid.empty()) return std::fprintf(stderr, "cannot register\n"), 2;
+  const std::string mode = argv[2];
+  if (mode == "complete" && argc >= 10) return complete(*stub, wid, argv + 3);
+  if (mode == "fail") return fail(*stub, wid, argv + 3);
+  std::fprintf(stderr, "unknown mode %s\n", mode.c_str());
+  return 2;
+}
