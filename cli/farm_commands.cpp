@@ -258,6 +258,7 @@ int run_embedded_render(const RenderCommandOptions& opt) {
     CoordinatorConfig cc;
     cc.listen = "127.0.0.1:0";
     cc.data_dir = tmp / "coordinator";
+    cc.analysis.child_binary = "/proc/self/exe";  // reyes's main() runs the analysis child
     Coordinator coord(cc);
     std::string err;
     if (!coord.start(&err)) {

@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
   cfg.data_dir = data_dir;
   cfg.min_free_bytes = min_free_mb << 20;
   cfg.analysis.memory_bytes = analysis_mb << 20;
+  cfg.analysis.child_binary = "/proc/self/exe";  // main() above runs the analysis child
   cfg.scheduler.worker_timeout_seconds = std::max(15.0, cfg.scheduler.lease_seconds * 3);
   reyes::Coordinator coord(cfg);
   std::string err;

@@ -67,7 +67,7 @@ SceneAnalysis SceneAnalyzer::analyze(const Manifest& m, int bucket_size_override
     cv_.wait(lock, [&] { return running_ < caps_.max_running; });  // each one is bounded
     ++running_;
     lock.unlock();
-    a = run_child(m, key_of(m));
+    a = caps_.child_binary.empty() ? run_here(m, key_of(m)) : run_child(m, key_of(m));
     lock.lock();
     --running_;
     cv_.notify_one();
@@ -93,6 +93,13 @@ std::string SceneAnalyzer::check_caps(const SceneAnalysis& a, int bucket_size_ov
   return "";
 }
 
+SceneAnalysis SceneAnalyzer::run_here(const Manifest& m, const std::string& key) {
+  BlobStore blobs(data_dir_ / "blobs");
+  SceneAnalysis a = analyze_bundle(m, blobs, base(key));
+  if (a.unpacked) write_file_durably(base(key).string() + ".analysis", encode_analysis(a), false);
+  return a;
+}
+
 SceneAnalysis SceneAnalyzer::run_child(const Manifest& m, const std::string& key) {
   SceneAnalysis out;
   std::error_code ec;
@@ -102,7 +109,7 @@ SceneAnalysis SceneAnalyzer::run_child(const Manifest& m, const std::string& key
     out.error = "cannot write the scene's manifest";
     return out;
   }
-  std::string exe = "/proc/self/exe", dir = data_dir_.string(),
+  std::string exe = caps_.child_binary, dir = data_dir_.string(),
               mem = std::to_string(caps_.memory_bytes),
               cpu = std::to_string(static_cast<long long>(caps_.seconds + 0.999));
   char* argv[] = {exe.data(), const_cast<char*>(kAnalysisChildArg), dir.data(),

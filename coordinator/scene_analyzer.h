@@ -21,6 +21,10 @@ struct AnalysisCaps {
   long long max_buckets_per_frame = 1 << 20;  // --max-buckets-per-frame
   long long max_buckets_per_job = 1 << 22;    // --max-buckets-per-job
   int max_running = 2;                        // analyses at once; more wait their turn
+  // The binary to run as the analysis child: one whose main() calls
+  // run_analysis_child_if_asked (reyes, reyes-coordinator). Empty: analysed in this
+  // process without the memory and time caps (tests that embed a coordinator).
+  std::string child_binary;
 };
 
 class SceneAnalyzer {
@@ -35,6 +39,7 @@ class SceneAnalyzer {
 
  private:
   SceneAnalysis run_child(const Manifest& m, const std::string& key);
+  SceneAnalysis run_here(const Manifest& m, const std::string& key);
   std::string check_caps(const SceneAnalysis& a, int bucket_size_override) const;
   std::filesystem::path base(const std::string& key) const;
 
