@@ -1,0 +1,223 @@
+#!/usr/bin/env python3
+"""Hostile names and paths against real processes on loopback (issue 14, items 10-12): a
+coordinator and a worker started here, `reyes` clients run here. Scenes whose Display names
+are absolute or climb out must not make `reyes fetch` write outside its output folder; names
+with newlines, escapes or megabytes are refused at the coordinator's edge and never forge its
+log; error texts do not show the coordinator's data dir; a symbolic link inside the scene folder renders on the farm as with --local, one that
+leads out is refused with the same message on both. Every wait is bounded; only processes
+started here are ended, by their pid.
+
+usage: client_safety_test.py BIN_DIR [test-name ...]"""
+import json
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+
+BIN = sys.argv[1]
+ONLY = sys.argv[2:]
+os.environ["SOURCE_DATE_EPOCH"] = "1700000000"  # the same bytes from the farm and --local
+SPHERE = "Format 16 16 1\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n"
+
+
+def unused_port():
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    port = s.getsockname()[1]
+    s.close()
+    return port
+
+
+class Farm:
+    """A coordinator (and workers) of this test, each ended by its own pid."""
+
+    def __init__(self, root):
+        self.root = root
+        self.data = os.path.join(root, "coord-data")
+        self.addr = f"127.0.0.1:{unused_port()}"
+        self.procs = []
+        self.log_path = os.path.join(root, "coordinator.log")
+        log = open(self.log_path, "a")
+        self.procs.append(subprocess.Popen(
+            [os.path.join(BIN, "reyes-coordinator"), "--listen", self.addr, "--data-dir", self.data],
+            stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL))
+        deadline = time.time() + 20
+        while self.reyes("status", check=False, timeout=5).returncode != 0:
+            assert time.time() < deadline, "the coordinator did not come up"
+            time.sleep(0.1)
+
+    def worker(self, name):
+        log = open(os.path.join(self.root, "worker.log"), "a")
+        p = subprocess.Popen([os.path.join(BIN, "reyes-worker"), "--coordinator", self.addr,
+                              "--threads", "1", "--name", name,
+                              "--cache-dir", os.path.join(self.root, "cache")],
+                             stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        self.procs.append(p)
+        return p
+
+    def reyes(self, *args, check=True, timeout=120, cwd=None):
+        r = subprocess.run([os.path.join(BIN, "reyes"), *args, "--coordinator", self.addr],
+                           capture_output=True, text=True, timeout=timeout, cwd=cwd or self.root)
+        if check and r.returncode != 0:
+            raise AssertionError(f"reyes {' '.join(args)[:200]} failed ({r.returncode}): {r.stderr}")
+        return r
+
+    def submit(self, scene, *extra):
+        return self.reyes("submit", scene, "-q", *extra).stdout.strip()
+
+    def log(self):
+        return open(self.log_path, errors="replace").read()
+
+    def stop(self):
+        for p in self.procs:
+            if p.poll() is None:
+                p.kill()
+        for p in self.procs:
+            try:
+                p.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                pass
+
+
+def write(path, text):
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+def files_under(folder):
+    return sorted(os.path.relpath(os.path.join(d, f), folder)
+                  for d, _, fs in os.walk(folder) for f in fs)
+
+
+def test_hostile_display_names_write_nothing_outside(farm, root):
+    """Display "/abs/x.tif" or "+../../x.tif" in a scene: another user's `reyes fetch` refuses
+    the name, says why, and writes nothing (inside or out); a relative name inside still works."""
+    abs_target = os.path.join(root, "abs-target", "abs.tif")
+    farm.worker("w")
+    cases = [(abs_target, "absolute"), ("../../climbed.tif", "climb")]
+    for i, (display, rule) in enumerate(cases):
+        scene = os.path.join(root, f"scene{i}", "hostile.rib")
+        write(scene, 'Format 16 16 1\nDisplay "ok.tif" "file" "rgba"\n'
+                     f'Display "+{display}" "file" "rgba"\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n')
+        job = farm.submit(scene)
+        out = os.path.join(root, f"user{i}", "a", "b", "out")
+        os.makedirs(out)
+        r = farm.reyes("fetch", job, "--wait", check=False, cwd=out, timeout=120)
+        assert r.returncode != 0, f"fetch of {display} succeeded: {r.stderr}"
+        assert display in r.stderr and rule in r.stderr and "refused" in r.stderr, r.stderr
+        assert files_under(os.path.join(root, f"user{i}")) == [], files_under(os.path.join(root, f"user{i}"))
+    assert not os.path.exists(abs_target), "an absolute Display name was written"
+    assert not os.path.exists(os.path.join(root, "user1", "climbed.tif")), "a climbing name was written"
+    # Relative names inside the output folder, and -o, still work.
+    scene = os.path.join(root, "fine", "fine.rib")
+    write(scene, 'Format 16 16 1\nDisplay "ok.tif" "file" "rgba"\nDisplay "+sub/dir/z.tif" "file" "rgba"\n'
+                 "WorldBegin\nSphere 1 -1 1 360\nWorldEnd\n")
+    job = farm.submit(scene)
+    out = os.path.join(root, "fine-out")
+    os.makedirs(out)
+    farm.reyes("fetch", job, "--wait", "-o", "renders/first.tif", cwd=out)
+    assert files_under(out) == ["renders/first.tif", "renders/sub/dir/z.tif"], files_under(out)
+
+
+def test_bad_output_override_is_refused_at_submission(farm, root):
+    scene = os.path.join(root, "s.rib")
+    write(scene, SPHERE)
+    for bad, rule in (("evil\n.tif", "control characters"), ("x" * 300 + ".tif", "at most 255"),
+                      ("red\x1b[31m.tif", "control characters")):
+        r = farm.reyes("submit", scene, "-q", "-o", bad, check=False)
+        assert r.returncode != 0, f"output name {bad[:20]!r} was accepted"
+        assert rule in r.stderr and "output" in r.stderr, r.stderr
+        assert "\x1b" not in r.stderr and len(r.stderr) < 1000, r.stderr
+    st = json.loads(farm.reyes("status", "--json").stdout)
+    assert st == [], f"refused submissions made jobs: {st}"
+
+
+def test_hostile_worker_names_are_refused_and_never_forge_the_log(farm, root):
+    forged = "w1\nevent=job_submitted job=forged name=\"x\"\x1b[2J"
+    w = farm.worker(forged)
+    assert w.wait(timeout=30) == 3, "a worker with a newline in its name must be refused"
+    w = farm.worker("n" * 300)
+    assert w.wait(timeout=30) == 3, "a worker with a 300-byte name must be refused"
+    worker_log = open(os.path.join(root, "worker.log"), errors="replace").read()
+    assert "control characters" in worker_log and "at most 256" in worker_log, worker_log[-2000:]
+    log = farm.log()
+    lines = log.splitlines()
+    assert not any(l.startswith("event=job_submitted job=forged") for l in lines), log[-2000:]
+    assert "\x1b" not in log, "an escape sequence reached the coordinator's log"
+    assert "n" * 300 not in log, "a long name was logged whole"
+    assert "w1\\x0aevent=" in log, log[-2000:]
+
+
+def test_errors_do_not_show_the_data_dir(farm, root):
+    scene = os.path.join(root, "missing.rib")
+    write(scene, 'WorldBegin\nReadArchive "parts/none.rib"\nWorldEnd\n')
+    r = farm.reyes("submit", scene, "--wait", "-q", check=False)
+    assert r.returncode != 0 and "not found" in r.stderr, r.stderr
+    job = farm.reyes("status", "--json").stdout
+    for text in (r.stderr, job):
+        assert farm.data not in text and os.path.realpath(farm.data) not in text, text
+        assert "coord-data" not in text, text
+
+
+def test_symlinks_same_rule_on_the_farm_and_locally(farm, root):
+    farm.worker("w")
+    folder = os.path.join(root, "scene")
+    write(os.path.join(folder, "world.rib"), "Sphere 1 -1 1 360\n")
+    os.symlink("world.rib", os.path.join(folder, "alias.rib"))
+    write(os.path.join(root, "secret.rib"), "Sphere 1 -1 1 360\n")
+    os.symlink(os.path.join(root, "secret.rib"), os.path.join(folder, "out.rib"))
+    main = os.path.join(folder, "main.rib")
+    for archive, ok in (("alias.rib", True), ("out.rib", False)):
+        write(main, f'Format 16 16 1\nWorldBegin\nReadArchive "{archive}"\nWorldEnd\n')
+        local_dir, farm_dir = os.path.join(root, f"local-{archive}"), os.path.join(root, f"farm-{archive}")
+        os.makedirs(local_dir)
+        os.makedirs(farm_dir)
+        lr = subprocess.run([os.path.join(BIN, "reyes"), "render", main, "--local", "-q", "-o", "x.tif"],
+                            cwd=local_dir, capture_output=True, text=True, timeout=120)
+        fr = farm.reyes("submit", main, "--wait", "-q", "-o", "x.tif", check=False, cwd=farm_dir)
+        if ok:
+            assert lr.returncode == 0 and fr.returncode == 0, (lr.stderr, fr.stderr)
+            assert open(os.path.join(local_dir, "x.tif"), "rb").read() == \
+                open(os.path.join(farm_dir, "x.tif"), "rb").read(), "the farm's image differs"
+        else:
+            message = f'main.rib:3: ReadArchive: "{archive}" is outside the scene\'s folder; refused'
+            assert lr.returncode != 0 and message in lr.stderr, lr.stderr
+            assert fr.returncode != 0 and message in fr.stderr, fr.stderr
+
+
+def main():
+    tests = [(n, f) for n, f in sorted(globals().items()) if n.startswith("test_")]
+    if ONLY:
+        tests = [(n, f) for n, f in tests if n in ONLY]
+    top = tempfile.mkdtemp(prefix="reyes-client-safety-")
+    failed = 0
+    try:
+        for name, fn in tests:
+            root = os.path.join(top, name)
+            os.makedirs(root)
+            t0 = time.time()
+            farm = None
+            try:
+                farm = Farm(root)
+                fn(farm, root)
+                print(f"ok: {name} ({time.time() - t0:.1f}s)", flush=True)
+            except Exception as e:  # report, go on with the next test
+                failed += 1
+                print(f"FAIL: {name}: {e}", flush=True)
+                if farm:
+                    print("--- coordinator.log (tail)\n" + farm.log()[-1500:])
+            finally:
+                if farm:
+                    farm.stop()
+    finally:
+        shutil.rmtree(top, ignore_errors=True)
+    print(f"{len(tests) - failed} passed, {failed} failed")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
