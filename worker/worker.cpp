@@ -110,6 +110,32 @@ Worker::Worker(WorkerConfig cfg) : impl_(std::make_unique<Impl>()), cfg_(std::mo
 
 Worker::~Worker() = default;
 
+bool Worker::fetch_blobs(const std::vector<std::string>& digests, BlobStore& store,
+                         std::string* err) {
+  v1::GetBlobsRequest req;
+  for (const auto& d : digests) req.add_digests(d);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(300));
+  auto reader = impl_->stub->GetBlobs(&ctx, req);
+  v1::BlobChunk c;
+  std::unique_ptr<BlobStore::Writer> blob;  // one chunk in memory at a time
+  while (reader->Read(&c)) {
+    if (!c.digest().empty()) blob = store.begin_put(c.digest());
+    stats_.blob_bytes_in += static_cast<long long>(c.data().size());
+    bool ok = blob && blob->write(c.data()) && (!c.last() || blob->commit());
+    if (!ok) {
+      *err = blob ? "cannot store blob: " + blob->message() : "blob chunk without a digest";
+      ctx.TryCancel();
+      reader->Finish();
+      return false;
+    }
+    if (c.last()) blob.reset();
+  }
+  grpc::Status s = reader->Finish();
+  if (!s.ok()) *err = "cannot fetch blobs: " + s.error_message();
+  return s.ok();
+}
+
 std::unique_ptr<v1::CompleteBucketRequest> Worker::render_one(LeaseWork& work, int i,
                                                               const std::string& worker_id) {
   const v1::Lease& l = work.lease;
@@ -290,26 +316,8 @@ int Worker::run() {
       }
       ++stats_.leases;
       Manifest manifest = manifest_from(lease.manifest());
-      auto fetch = [&](const std::vector<std::string>& digests, BlobStore& store,
-                       std::string* err) {
-        v1::GetBlobsRequest req;
-        for (const auto& d : digests) req.add_digests(d);
-        grpc::ClientContext ctx;
-        ctx.set_deadline(deadline(300.0));
-        auto reader = im.stub->GetBlobs(&ctx, req);
-        v1::BlobChunk c;
-        std::string digest, data;
-        while (reader->Read(&c)) {
-          if (!c.digest().empty()) digest = c.digest(), data.clear();
-          data += c.data();
-          stats_.blob_bytes_in += static_cast<long long>(c.data().size());
-          if (c.last() && !store.put(digest, data, err))
-            return false;  // verified against its digest
-        }
-        grpc::Status s = reader->Finish();
-        if (!s.ok()) *err = "cannot fetch blobs: " + s.error_message();
-        return s.ok();
-      };
+      auto fetch = [this](const std::vector<std::string>& digests, BlobStore& store,
+                          std::string* err) { return fetch_blobs(digests, store, err); };
       std::string err;
       bool scene_error = false;
       auto scenes = im.scenes->get(lease.job_id(), manifest, fetch, &err, &scene_error);

@@ -56,6 +56,8 @@ class Worker {
   // Renders bucket i of the lease; null when it fails (the failure is kept in `work`).
   std::unique_ptr<v1::CompleteBucketRequest> render_one(LeaseWork& work, int i,
                                                         const std::string& worker_id);
+  // Streams blobs from the coordinator into `store`, verified against their digests.
+  bool fetch_blobs(const std::vector<std::string>& digests, BlobStore& store, std::string* err);
   struct Impl;
   std::unique_ptr<Impl> impl_;
   WorkerConfig cfg_;
