@@ -263,6 +263,18 @@ TEST(BlobWriter, AbandonedWriterLeavesNoTempFile) {
   EXPECT_FALSE(store.has(digest));
 }
 
+TEST(BlobWriter, TempFilesOfDeadWritersAreRemovedAtStart) {
+  TempDir t;
+  const std::string digest = sha256_hex("x");
+  std::filesystem::create_directories(t.p / "blobs/.incoming");
+  std::ofstream(t.p / "blobs/.incoming" / (digest + ".999999999.0")) << "left by a killed writer";
+  std::ofstream(t.p / "blobs/.incoming" / (digest + "." + std::to_string(::getpid()) + ".7"))
+      << "a live writer's";
+  BlobStore store(t.p / "blobs");
+  EXPECT_FALSE(std::filesystem::exists(t.p / "blobs/.incoming" / (digest + ".999999999.0")));
+  EXPECT_EQ(files_in(t.p / "blobs/.incoming"), 1u);
+}
+
 TEST(BlobWriter, CountsReceivedBytesAgainstTheLimit) {
   TempDir t;
   BlobStore store(t.p / "blobs");

@@ -1,6 +1,7 @@
 #include "common/bundle/blob_store.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -185,12 +186,31 @@ bool BlobStore::Writer::commit() {
 
 // ---- BlobStore -------------------------------------------------------------------------
 
+namespace {
+// The writer's pid in a temp file's name ("<digest>.<pid>.<n>"), or 0.
+long temp_owner(const std::string& name) {
+  size_t last = name.rfind('.');
+  size_t first = last == std::string::npos || last == 0 ? std::string::npos : name.rfind('.', last - 1);
+  if (first == std::string::npos) return 0;
+  try {
+    return std::stol(name.substr(first + 1, last - first - 1));
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+}  // namespace
+
 BlobStore::BlobStore(std::filesystem::path dir, long long max_bytes)
     : dir_(std::move(dir)), incoming_(dir_ / ".incoming"), max_bytes_(max_bytes) {
-  std::filesystem::create_directories(dir_);
-  std::error_code ec;
-  std::filesystem::remove_all(incoming_, ec);  // left by a killed process
   std::filesystem::create_directories(incoming_);
+  // Temp files whose writer is gone (a killed process) are removed; those of a live
+  // process sharing the folder are left to it.
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(incoming_, ec)) {
+    long pid = temp_owner(e.path().filename().string());
+    if (pid <= 0 || (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH))
+      std::filesystem::remove(e.path(), ec);
+  }
 }
 
 std::filesystem::path BlobStore::path_of(const std::string& digest) const { return dir_ / digest; }
