@@ -481,8 +481,10 @@ std::string JobManager::fail(const std::string& worker_id, const std::string& le
     fail_job_locked(*j, message);
     return "";
   }
-  spdlog::warn("event=buckets_failed worker={} buckets={} job={} scene={} error=\"{}\"",
-               worker_id, buckets.size(), job_id, scene_error, message);
+  // A scene failure waits for a second opinion (info); a worker's own failure is a warning.
+  spdlog::log(scene_error ? spdlog::level::info : spdlog::level::warn,
+              "event=buckets_failed worker={} buckets={} job={} scene={} error=\"{}\"",
+              worker_id, buckets.size(), job_id, scene_error, message);
   if (!scene_error) j->worker_failures[worker_id] += static_cast<int>(buckets.size());
   release_lease_locked(part, !scene_error, true);
   it = leases_.find(lease_id);  // the job may have failed, ending its leases
