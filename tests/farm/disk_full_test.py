@@ -3,7 +3,7 @@
 real processes on loopback:
 
 - the coordinator's data dir on a small tmpfs that is filled: new work is refused with
-  RESOURCE_EXHAUSTED "data dir full" (before and while writing), status and the coordinator
+  RESOURCE_EXHAUSTED "data dir full" (before and while writing), status, fetch and the coordinator
   stay up, a job in flight keeps its buckets, and once space returns everything completes with
   the same bytes as `reyes render --local` (no tmpfs: said so, and the reserve flag is tested);
 - the reserve flag (--min-free-mb) refuses work the same way on any disk;
@@ -133,10 +133,19 @@ def full_tmpfs_scenario(root, scene, ref, mnt):
     farm = Farm(root, lease_timeout=2.0, coord_args=["--min-free-mb", "0", "--max-attempts", "50"])
     farm.data = os.path.join(mnt, "coord")
     farm.start_coordinator()
-    queued = farm.reyes("submit", scene, "-q", timeout=60).stdout.strip()  # no worker yet
+    first = farm.start_worker("first")
+    finished = farm.reyes("submit", scene, "-q", timeout=60).stdout.strip()
+    wait_state(farm, finished, ("done",), timeout=60)
+    first.kill()  # started here, ended here
+    first.wait(timeout=10)
+    queued = farm.reyes("submit", scene, "-q", timeout=60).stdout.strip()  # no worker now
     filler = fill(mnt)
     assert_refused_full(farm, scene, "tmpfs full")
     assert_serving(farm, "tmpfs full")
+    fetched = os.path.join(root, "fetched-while-full")
+    os.makedirs(fetched)
+    farm.reyes("fetch", finished, cwd=fetched, timeout=60)  # fetch goes on
+    assert farm_test.read(os.path.join(fetched, "small.tif")) == ref, "fetched while full"
     # Room by statvfs, but not for the blob: ENOSPC while streaming, caught and cleaned up.
     os.truncate(filler, max(0, os.path.getsize(filler) - (256 << 10)))
     rc, _, err = upload(farm, "put", 2, 98)
