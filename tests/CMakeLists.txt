@@ -45,7 +45,7 @@ gtest_discover_tests(security_units_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT
 find_program(REYES_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME security_client_safety
          COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/security/client_safety_test.py
-                 $<TARGET_FILE_DIR:reyes>)
+                 $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
 set_tests_properties(security_client_safety PROPERTIES TIMEOUT 300)
 
 add_test(NAME cli_end_to_end

@@ -7,79 +7,44 @@ log; error texts do not show the coordinator's data dir; a symbolic link inside 
 leads out is refused with the same message on both. Every wait is bounded; only processes
 started here are ended, by their pid.
 
-usage: client_safety_test.py BIN_DIR [test-name ...]"""
+usage: client_safety_test.py BIN_DIR SCENES_DIR [test-name ...]"""
 import json
 import os
-import shutil
-import socket
 import subprocess
 import sys
 import tempfile
-import time
+import shutil
 
-BIN = sys.argv[1]
-ONLY = sys.argv[2:]
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "farm"))
+import farm_test  # noqa: E402  (Farm, spawn, run_tests; it reads BIN_DIR and SCENES_DIR from argv)
+
+BIN = os.path.abspath(sys.argv[1])
+ONLY = sys.argv[3:]
 os.environ["SOURCE_DATE_EPOCH"] = "1700000000"  # the same bytes from the farm and --local
 SPHERE = "Format 16 16 1\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n"
 
 
-def unused_port():
-    s = socket.socket()
-    s.bind(("127.0.0.1", 0))
-    port = s.getsockname()[1]
-    s.close()
-    return port
+def farm_at(root):
+    """A coordinator of this test (ended by farm_test.stop_all, by pid)."""
+    farm = farm_test.Farm(root)
+    farm.start_coordinator()
+    return farm
 
 
-class Farm:
-    """A coordinator (and workers) of this test, each ended by its own pid."""
+def submit(farm, scene, *extra):
+    return farm.reyes("submit", scene, "-q", *extra).stdout.strip()
 
-    def __init__(self, root):
-        self.root = root
-        self.data = os.path.join(root, "coord-data")
-        self.addr = f"127.0.0.1:{unused_port()}"
-        self.procs = []
-        self.log_path = os.path.join(root, "coordinator.log")
-        log = open(self.log_path, "a")
-        self.procs.append(subprocess.Popen(
-            [os.path.join(BIN, "reyes-coordinator"), "--listen", self.addr, "--data-dir", self.data],
-            stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL))
-        deadline = time.time() + 20
-        while self.reyes("status", check=False, timeout=5).returncode != 0:
-            assert time.time() < deadline, "the coordinator did not come up"
-            time.sleep(0.1)
 
-    def worker(self, name):
-        log = open(os.path.join(self.root, "worker.log"), "a")
-        p = subprocess.Popen([os.path.join(BIN, "reyes-worker"), "--coordinator", self.addr,
-                              "--threads", "1", "--name", name,
-                              "--cache-dir", os.path.join(self.root, "cache")],
-                             stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
-        self.procs.append(p)
-        return p
+def log_of(root, name):
+    return open(os.path.join(root, name), errors="replace").read()
 
-    def reyes(self, *args, check=True, timeout=120, cwd=None):
-        r = subprocess.run([os.path.join(BIN, "reyes"), *args, "--coordinator", self.addr],
-                           capture_output=True, text=True, timeout=timeout, cwd=cwd or self.root)
-        if check and r.returncode != 0:
-            raise AssertionError(f"reyes {' '.join(args)[:200]} failed ({r.returncode}): {r.stderr}")
-        return r
 
-    def submit(self, scene, *extra):
-        return self.reyes("submit", scene, "-q", *extra).stdout.strip()
-
-    def log(self):
-        return open(self.log_path, errors="replace").read()
-
-    def stop(self):
-        for p in self.procs:
-            if p.poll() is None:
-                p.kill()
-        for p in self.procs:
-            try:
-                p.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                pass
+def hostile_worker(farm, root, name):
+    """A worker with a name farm_test.start_worker could not make a log file of."""
+    log = open(os.path.join(root, "worker-hostile.log"), "a")
+    return farm_test.spawn([os.path.join(BIN, "reyes-worker"), "--coordinator", farm.addr,
+                            "--threads", "1", "--name", name,
+                            "--cache-dir", os.path.join(root, "cache-hostile")], log)
 
 
 def write(path, text):
@@ -93,17 +58,18 @@ def files_under(folder):
                   for d, _, fs in os.walk(folder) for f in fs)
 
 
-def test_hostile_display_names_write_nothing_outside(farm, root):
+def test_hostile_display_names_write_nothing_outside(root):
     """Display "/abs/x.tif" or "+../../x.tif" in a scene: another user's `reyes fetch` refuses
     the name, says why, and writes nothing (inside or out); a relative name inside still works."""
+    farm = farm_at(root)
     abs_target = os.path.join(root, "abs-target", "abs.tif")
-    farm.worker("w")
+    farm.start_worker("w")
     cases = [(abs_target, "absolute"), ("../../climbed.tif", "climb")]
     for i, (display, rule) in enumerate(cases):
         scene = os.path.join(root, f"scene{i}", "hostile.rib")
         write(scene, 'Format 16 16 1\nDisplay "ok.tif" "file" "rgba"\n'
                      f'Display "+{display}" "file" "rgba"\nWorldBegin\nSphere 1 -1 1 360\nWorldEnd\n')
-        job = farm.submit(scene)
+        job = submit(farm, scene)
         out = os.path.join(root, f"user{i}", "a", "b", "out")
         os.makedirs(out)
         r = farm.reyes("fetch", job, "--wait", check=False, cwd=out, timeout=120)
@@ -116,14 +82,15 @@ def test_hostile_display_names_write_nothing_outside(farm, root):
     scene = os.path.join(root, "fine", "fine.rib")
     write(scene, 'Format 16 16 1\nDisplay "ok.tif" "file" "rgba"\nDisplay "+sub/dir/z.tif" "file" "rgba"\n'
                  "WorldBegin\nSphere 1 -1 1 360\nWorldEnd\n")
-    job = farm.submit(scene)
+    job = submit(farm, scene)
     out = os.path.join(root, "fine-out")
     os.makedirs(out)
     farm.reyes("fetch", job, "--wait", "-o", "renders/first.tif", cwd=out)
     assert files_under(out) == ["renders/first.tif", "renders/sub/dir/z.tif"], files_under(out)
 
 
-def test_bad_output_override_is_refused_at_submission(farm, root):
+def test_bad_output_override_is_refused_at_submission(root):
+    farm = farm_at(root)
     scene = os.path.join(root, "s.rib")
     write(scene, SPHERE)
     for bad, rule in (("evil\n.tif", "control characters"), ("x" * 300 + ".tif", "at most 255"),
@@ -136,15 +103,16 @@ def test_bad_output_override_is_refused_at_submission(farm, root):
     assert st == [], f"refused submissions made jobs: {st}"
 
 
-def test_hostile_worker_names_are_refused_and_never_forge_the_log(farm, root):
+def test_hostile_worker_names_are_refused_and_never_forge_the_log(root):
+    farm = farm_at(root)
     forged = "w1\nevent=job_submitted job=forged name=\"x\"\x1b[2J"
-    w = farm.worker(forged)
+    w = hostile_worker(farm, root, forged)
     assert w.wait(timeout=30) == 3, "a worker with a newline in its name must be refused"
-    w = farm.worker("n" * 300)
+    w = hostile_worker(farm, root, "n" * 300)
     assert w.wait(timeout=30) == 3, "a worker with a 300-byte name must be refused"
-    worker_log = open(os.path.join(root, "worker.log"), errors="replace").read()
+    worker_log = log_of(root, "worker-hostile.log")
     assert "control characters" in worker_log and "at most 256" in worker_log, worker_log[-2000:]
-    log = farm.log()
+    log = log_of(root, "coordinator.log")
     lines = log.splitlines()
     assert not any(l.startswith("event=job_submitted job=forged") for l in lines), log[-2000:]
     assert "\x1b" not in log, "an escape sequence reached the coordinator's log"
@@ -152,7 +120,8 @@ def test_hostile_worker_names_are_refused_and_never_forge_the_log(farm, root):
     assert "w1\\x0aevent=" in log, log[-2000:]
 
 
-def test_errors_do_not_show_the_data_dir(farm, root):
+def test_errors_do_not_show_the_data_dir(root):
+    farm = farm_at(root)
     scene = os.path.join(root, "missing.rib")
     write(scene, 'WorldBegin\nReadArchive "parts/none.rib"\nWorldEnd\n')
     r = farm.reyes("submit", scene, "--wait", "-q", check=False)
@@ -160,11 +129,12 @@ def test_errors_do_not_show_the_data_dir(farm, root):
     job = farm.reyes("status", "--json").stdout
     for text in (r.stderr, job):
         assert farm.data not in text and os.path.realpath(farm.data) not in text, text
-        assert "coord-data" not in text, text
+        assert "/scenes/" not in text, text
 
 
-def test_symlinks_same_rule_on_the_farm_and_locally(farm, root):
-    farm.worker("w")
+def test_symlinks_same_rule_on_the_farm_and_locally(root):
+    farm = farm_at(root)
+    farm.start_worker("w")
     folder = os.path.join(root, "scene")
     write(os.path.join(folder, "world.rib"), "Sphere 1 -1 1 360\n")
     os.symlink("world.rib", os.path.join(folder, "alias.rib"))
@@ -194,26 +164,10 @@ def main():
     if ONLY:
         tests = [(n, f) for n, f in tests if n in ONLY]
     top = tempfile.mkdtemp(prefix="reyes-client-safety-")
-    failed = 0
     try:
-        for name, fn in tests:
-            root = os.path.join(top, name)
-            os.makedirs(root)
-            t0 = time.time()
-            farm = None
-            try:
-                farm = Farm(root)
-                fn(farm, root)
-                print(f"ok: {name} ({time.time() - t0:.1f}s)", flush=True)
-            except Exception as e:  # report, go on with the next test
-                failed += 1
-                print(f"FAIL: {name}: {e}", flush=True)
-                if farm:
-                    print("--- coordinator.log (tail)\n" + farm.log()[-1500:])
-            finally:
-                if farm:
-                    farm.stop()
+        failed = farm_test.run_tests(tests, top)  # a folder each, log tails, every process ended
     finally:
+        farm_test.stop_all()
         shutil.rmtree(top, ignore_errors=True)
     print(f"{len(tests) - failed} passed, {failed} failed")
     return 1 if failed else 0
