@@ -89,9 +89,14 @@ add_test(NAME farm_disk_full
 set_tests_properties(farm_disk_full PROPERTIES TIMEOUT 300)
 # Issue 14: many small jobs on many workers at once (no lease may expire, same bytes as
 # --local), and a job failed by lease expiry while its other leases are held (no crash).
+# Sanitizer builds run it smaller: their processes are several times slower, and what they
+# look for (memory errors under concurrency) needs no full-size load.
+if(REYES_SANITIZE OR REYES_TSAN)
+  set(REYES_LOAD_ARGS --workers 8 --jobs 6)
+endif()
 add_test(NAME farm_load
          COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/load_test.py
-                 $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
+                 $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes ${REYES_LOAD_ARGS})
 set_tests_properties(farm_load PROPERTIES TIMEOUT 600)
 
 # The error-against-time tool (bench/error_vs_time.py) in its quick mode. It plots with
