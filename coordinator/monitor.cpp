@@ -6,6 +6,7 @@
 
 #include "common/bundle/blob_store.h"
 #include "common/image/tile_codec.h"
+#include "coordinator/client_text.h"
 #include "coordinator/frame_writer.h"
 #include "coordinator/monitor_page.h"
 
@@ -97,7 +98,7 @@ std::string Monitor::status_json() const {
     out += "{\"id\": " + json_string(j.id) + ", \"name\": " + json_string(j.name) +
            ", \"state\": " + json_string(job_state_name(j.state)) +
            ", \"priority\": " + std::to_string(j.priority) +
-           ", \"error\": " + json_string(j.error) +
+           ", \"error\": " + json_string(without_data_dir(j.error, data_dir_)) +
            ", \"workers_busy\": " + std::to_string(jobs_->workers_busy(j.id)) + ", \"frames\": [";
     for (size_t f = 0; f < j.frames.size(); ++f) {
       const FrameRec& fr = j.frames[f];
