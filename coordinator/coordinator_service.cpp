@@ -202,6 +202,8 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobR
   if (!a.error.empty())
     if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;
   a.error = without_data_dir(a.error, cfg_->data_dir);
+  if (!a.unpacked)  // the coordinator's trouble, not the scene's: no failed job for it
+    return Status(StatusCode::INTERNAL, a.error + "; try again");
   if (std::string bad = check_display_names(a.frames); !bad.empty())
     return Status(StatusCode::INVALID_ARGUMENT, bad);
   std::string name = req->name().empty() ? m.scene : req->name();
