@@ -104,6 +104,8 @@ def main():
         # A restart must not analyse these scenes again: it is up at once and small.
         farm.coord.kill()
         farm.coord.wait(timeout=10)
+        farm.addr = None  # it picks a new port
+        os.remove(os.path.join(root, "coordinator.port"))
         t0 = time.time()
         farm.start_coordinator()
         up = time.time() - t0
