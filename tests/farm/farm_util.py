@@ -5,6 +5,7 @@ peak memory and CPU time from /proc. Every wait is bounded."""
 import json
 import os
 import re
+import shutil
 import signal
 import subprocess
 import time
@@ -277,3 +278,15 @@ class Farm:
             except subprocess.TimeoutExpired:
                 pass
         self.procs.clear()
+
+
+def end_run(farm, root, passed, failures):
+    """Ends a single-run test script: stops the farm, removes its folder if it passed (keeps
+    it for a look otherwise) and returns the exit status."""
+    farm.stop_all()
+    if passed:
+        shutil.rmtree(root, ignore_errors=True)
+    else:
+        print(f"kept {root} for a look")
+    print(f"{failures} failed")
+    return 0 if passed else 1

@@ -8,14 +8,13 @@ streams are capped. Real processes on loopback; every wait is bounded.
 usage: hostile_worker_test.py BIN_DIR SCENES_DIR FORGE_TOOL"""
 import json
 import os
-import shutil
 import subprocess
 import sys
 import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from farm_util import SOURCE_DATE_EPOCH, Farm, read, render_local  # noqa: E402
+from farm_util import SOURCE_DATE_EPOCH, Farm, end_run, render_local  # noqa: E402
 
 BIN, SCENES, FORGE = sys.argv[1], sys.argv[2], sys.argv[3]
 SCENE = os.path.join(SCENES, "farm", "spheres.rib")
@@ -97,13 +96,8 @@ def main():
         failures = check(failures, died is None, f"coordinator alive ({died})")
         passed = failures == 0
     finally:
-        farm.stop_all()
-        if passed:
-            shutil.rmtree(root, ignore_errors=True)
-        else:
-            print(f"kept {root}")
-    print(f"{failures} failed")
-    return 0 if passed else 1
+        status = end_run(farm, root, passed, failures)
+    return status
 
 
 if __name__ == "__main__":

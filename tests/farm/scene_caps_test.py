@@ -9,13 +9,12 @@ usage: scene_caps_test.py BIN_DIR SCENES_DIR"""
 import gzip
 import json
 import os
-import shutil
 import sys
 import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from farm_util import Farm, proc_memory_cpu  # noqa: E402
+from farm_util import Farm, end_run, proc_memory_cpu  # noqa: E402
 
 BIN = sys.argv[1]
 CAPS = ["--analysis-memory-mb", "256", "--analysis-seconds", "3", "--lease-timeout", "2"]
@@ -121,13 +120,8 @@ def main():
             failures += 1
         passed = failures == 0
     finally:
-        farm.stop_all()
-        if passed:
-            shutil.rmtree(root, ignore_errors=True)
-        else:
-            print(f"kept {root} for a look")
-    print(f"{failures} failed")
-    return 1 if failures else 0
+        status = end_run(farm, root, passed, failures)
+    return status
 
 
 if __name__ == "__main__":
