@@ -87,6 +87,12 @@ add_test(NAME farm_disk_full
          COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/disk_full_test.py
                  $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes $<TARGET_FILE:upload_tool>)
 set_tests_properties(farm_disk_full PROPERTIES TIMEOUT 300)
+if(REYES_SANITIZE)
+  # ASan's quarantine keeps freed chunks resident, which the peak-memory check would take
+  # for blobs held whole: a small quarantine keeps that check meaningful.
+  set_tests_properties(farm_disk_full PROPERTIES ENVIRONMENT
+    "ASAN_OPTIONS=detect_leaks=1:quarantine_size_mb=4:thread_local_quarantine_size_kb=64")
+endif()
 # Issue 14: many small jobs on many workers at once (no lease may expire, same bytes as
 # --local), and a job failed by lease expiry while its other leases are held (no crash).
 # Sanitizer builds run it smaller: their processes are several times slower, and what they
