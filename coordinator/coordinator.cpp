@@ -1,7 +1,6 @@
 #include "coordinator/coordinator.h"
 
 #include <grpcpp/grpcpp.h>
-#include <grpcpp/resource_quota.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -61,9 +60,6 @@ bool Coordinator::start(std::string* error) {
     return false;
   }
   builder.AddListeningPort(cfg_.listen, creds, &port_);
-  grpc::ResourceQuota quota("reyes-coordinator");
-  quota.SetMaxThreads(cfg_.max_server_threads);
-  builder.SetResourceQuota(quota);
   builder.SetMaxReceiveMessageSize(cfg_.max_message_bytes);
   builder.SetMaxSendMessageSize(cfg_.max_message_bytes);
   builder.RegisterService(farm_.get());

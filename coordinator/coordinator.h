@@ -49,9 +49,8 @@ struct CoordinatorConfig {
   std::string http_listen;
   // Caps on scene analysis (memory, time, buckets) that a scene cannot raise.
   AnalysisCaps analysis;
-  // WatchJob streams at once (each holds a server thread); server threads in all.
+  // WatchJob streams at once (each holds a server thread).
   int max_watchers = 256;
-  int max_server_threads = 512;
 };
 
 // True unless `listen` (host:port) is a loopback address.

@@ -325,7 +325,7 @@ def test_web_monitor_and_metrics(root, ref):
     url = f"http://127.0.0.1:{hport}/"
     # A slower copy of the demo (more samples), so that it is caught while it renders.
     scene = os.path.join(root, "slow.rib")
-    text = open(os.path.join(SCENES, "demo.rib")).read().replace("PixelSamples 4 4", "PixelSamples 8 8")
+    text = open(os.path.join(SCENES, "demo.rib")).read().replace("PixelSamples 4 4", "PixelSamples 12 12")
     open(scene, "w").write(text)
     job = farm.reyes("submit", scene, "-q", timeout=60).stdout.strip().split()[-1]
     farm.start_worker("a", threads=1, extra=["--metrics", f"127.0.0.1:{wport}"])
