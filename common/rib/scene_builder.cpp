@@ -41,6 +41,9 @@ std::string take_handle(const RibRequest& req, size_t index) {
   auto nums = v.as_numbers();
   if (nums.size() != 1)
     throw SceneError(req.loc, req.name, "handle must be one number or a string");
+  constexpr double kMaxHandle = 9007199254740992.0;  // 2^53: integers a double holds exactly
+  if (!(std::fabs(nums[0]) <= kMaxHandle))
+    throw SceneError(req.loc, req.name, "numeric handle must be an integer within +-2^53");
   return std::to_string(static_cast<long long>(nums[0]));
 }
 
