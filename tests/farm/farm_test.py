@@ -330,9 +330,9 @@ def test_web_monitor_and_metrics(root, ref):
     job = farm.reyes("submit", scene, "-q", timeout=60).stdout.strip().split()[-1]
     farm.start_worker("a", threads=1, extra=["--metrics", f"127.0.0.1:{wport}"])
     deadline = time.time() + 120
-    while time.time() < deadline:  # wait until some tiles are in, but not all
+    while time.time() < deadline:  # wait until a good part of the tiles is in, but not all
         st = farm.status(job)
-        if st["frames"] and st["frames"][0]["done"] >= 20:
+        if st["frames"] and st["frames"][0]["done"] >= 0.4 * st["frames"][0]["total"]:
             break
         time.sleep(0.2)
     dom = chromium(url, "--dump-dom")
