@@ -1,5 +1,6 @@
 # Benchmarks (Google Benchmark). Figures go into the issue notes, never into asserting tests.
-add_executable(reyes_bench pipeline_bench.cpp frame_bench.cpp coordinator_bench.cpp savings_bench.cpp)
+add_executable(reyes_bench pipeline_bench.cpp frame_bench.cpp coordinator_bench.cpp savings_bench.cpp
+               noise_bench.cpp)
 target_link_libraries(reyes_bench PRIVATE reyes_core reyes_coordinator_lib benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(reyes_bench PRIVATE
   REYES_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"

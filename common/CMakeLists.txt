@@ -12,6 +12,7 @@ add_library(reyes_core STATIC
   rib/builder_attributes.cpp
   rib/builder_geometry.cpp
   rib/builder_archives.cpp
+  rib/builder_shaders.cpp
   rib/scene_folder.cpp
   rib/builder_motion.cpp
   rib/scene_loader.cpp
@@ -25,9 +26,36 @@ add_library(reyes_core STATIC
   geometry/triangulate.cpp
   geometry/polygon_mesh.cpp
   geometry/patch_mesh.cpp
+  sl/preprocess.cpp
+  sl/source.cpp
+  sl/lexer.cpp
+  sl/parser.cpp
+  sl/builtins.cpp
+  sl/check.cpp
+  sl/lower.cpp
+  sl/uniformity.cpp
+  sl/compile.cpp
   shading/light.cpp
+  shading/vm.cpp
+  shading/shadeops_registry.cpp
+  shading/shadeops_math.cpp
+  shading/shadeops_geometry.cpp
+  shading/shadeops_color.cpp
+  shading/shadeops_noise.cpp
+  shading/shadeops_string.cpp
+  shading/shadeops_lighting.cpp
+  shading/shadeops_texture.cpp
+  shading/shadeops_state.cpp
+  shading/grid_lights.cpp
+  shading/shader_instance.cpp
+  shading/shader_library.cpp
+  shading/grid_binding.cpp
+  shading/vm_shaders.cpp
   shading/illuminance.cpp
   shading/standard_surfaces.cpp
+  shading/noise.cpp
+  shading/color_space.cpp
+  shading/spline.cpp
   reyes/tess_decision.cpp
   reyes/dice.cpp
   reyes/shade.cpp
@@ -48,4 +76,23 @@ add_library(reyes_core STATIC
 )
 target_include_directories(reyes_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(reyes_core PUBLIC glm::glm spdlog::spdlog TBB::tbb PkgConfig::OIIO ZLIB::ZLIB OpenSSL::Crypto)
-target_compile_definitions(reyes_core PUBLIC GLM_FORCE_CXX17 REYES_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(reyes_core PUBLIC GLM_FORCE_CXX17 REYES_VERSION="${PROJECT_VERSION}"
+  REYES_SHADER_DIR="${PROJECT_SOURCE_DIR}/shaders")
+# libmcpp (Debian's libmcpp-dev): the C preprocessor of the shading-language compiler.
+# Its static library goes into reyes_core as one object with only the mcpp_* API global (its
+# internals are globals named errors, line, infile, xmalloc...), and with its fopen/fclose renamed
+# reyes_mcpp_fopen/fclose: after a fatal error mcpp leaves its include files open, and
+# sl/preprocess.cpp closes them.
+find_library(MCPP_LIB NAMES libmcpp.a REQUIRED)
+find_path(MCPP_INCLUDE_DIR mcpp_lib.h REQUIRED)
+set(MCPP_OBJECT ${CMAKE_CURRENT_BINARY_DIR}/mcpp_private.o)
+set(MCPP_API mcpp_lib_main mcpp_use_mem_buffers mcpp_get_mem_buffer mcpp_reset_def_out_func
+    mcpp_set_out_func)
+list(TRANSFORM MCPP_API PREPEND --keep-global-symbol=)
+add_custom_command(OUTPUT ${MCPP_OBJECT}
+  COMMAND ${CMAKE_LINKER} -r -d --whole-archive ${MCPP_LIB} -o mcpp_all.o
+  COMMAND ${CMAKE_OBJCOPY} --redefine-sym fopen=reyes_mcpp_fopen
+          --redefine-sym fclose=reyes_mcpp_fclose ${MCPP_API} mcpp_all.o ${MCPP_OBJECT}
+  DEPENDS ${MCPP_LIB} VERBATIM)
+target_sources(reyes_core PRIVATE ${MCPP_OBJECT})
+target_include_directories(reyes_core PRIVATE ${MCPP_INCLUDE_DIR})

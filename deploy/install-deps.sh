@@ -8,7 +8,7 @@ PACKAGES=(
   libopenimageio-dev openimageio-tools libopenexr-dev libglm-dev libspdlog-dev libfmt-dev
   libtbb-dev libcli11-dev zlib1g-dev
   libsqlite3-dev libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc libssl-dev
-  libosd-dev libcpp-httplib-dev
+  libosd-dev libcpp-httplib-dev libmcpp-dev libhwy-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev
   chromium debootstrap python3-yaml docker-compose

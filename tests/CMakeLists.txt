@@ -1,4 +1,4 @@
-add_library(reyes_test_util STATIC test_util.cpp)
+add_library(reyes_test_util STATIC test_util.cpp sl/sl_test_util.cpp)
 target_link_libraries(reyes_test_util PUBLIC reyes_core GTest::gtest)
 target_compile_definitions(reyes_test_util PUBLIC
   REYES_TEST_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
@@ -18,6 +18,10 @@ set(REYES_UNIT_TESTS
   stiff_scenes_test
   image_compare_test
   fuzz_regressions_test
+  sl_vm_test
+  sl_standard_shaders_test
+  sl_preprocess_test
+  shadeops_numeric_test
 )
 include(GoogleTest)
 foreach(t ${REYES_UNIT_TESTS})

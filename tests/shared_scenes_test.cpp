@@ -14,12 +14,14 @@ namespace {
 struct Expect {
   const char* file;
   std::vector<const char*> warnings;  // substrings that must appear
+  std::vector<const char*> absent = {" not found ("};  // substrings no warning may contain
 };
 
 const std::vector<Expect> kScenes = {
     {"aqsis/archives/bike.rib", {"framebuffer"}},
-    {"aqsis/cubescene.rib", {"displacement shader \"lumpy_sin\"", "surface shader \"default\""}},
-    {"aqsis/cubescene_dof.rib", {"displacement shader \"lumpy_sin\""}},
+    // lumpy_sin.sl sits beside the scene; "default" is not a shader anyone ships.
+    {"aqsis/cubescene.rib", {"surface shader \"default\" not found"}, {"lumpy_sin"}},
+    {"aqsis/cubescene_dof.rib", {}, {"lumpy_sin"}},
     {"aqsis/mb_noise_test.rib", {}},
     {"aqsis/simpledeformation.rib", {}},
     {"aqsis/motionblur/camera.rib", {}},
@@ -28,8 +30,8 @@ const std::vector<Expect> kScenes = {
     {"aqsis/objectinstance/singlepolygon.rib", {}},
     {"aqsis/subdivision/creases.rib", {"SubdivisionMesh is not supported yet"}},
     {"aqsis/tenpatch.rib", {}},
-    {"aqsis/vase/vase.rib",
-     {"light shader \"shadowspot\"", "displacement shader \"dented\"", "MakeShadow"}},
+    // shadowspot.sl and dented.sl come from the shared shader folder on its search path.
+    {"aqsis/vase/vase.rib", {"MakeShadow", "\"shadowspot\" (", "calls shadow()"}},
 };
 
 void PrintTo(const Expect& e, std::ostream* os) { *os << e.file; }
@@ -51,6 +53,8 @@ TEST_P(SharedScenes, RendersOrFailsClearly) {
     for (const auto& s : w) found = found || s.find(want) != std::string::npos;
     EXPECT_TRUE(found) << "no warning mentions " << want;
   }
+  for (const auto& s : w)
+    for (const char* no : e.absent) EXPECT_EQ(s.find(no), std::string::npos) << s;
   for (const auto& s : w) {
     EXPECT_NE(s.find(".rib:"), std::string::npos) << "warning without a location: " << s;
     EXPECT_EQ(s.find("motion blur is not supported"), std::string::npos) << s;

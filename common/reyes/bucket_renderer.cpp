@@ -138,7 +138,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         dice(piece, d.nu, d.nv, *fresh);
         ++st.grids;
         st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
-        shade_grid(scene, *prim.attrs, *fresh);
+        shade_grid(scene, piece, setup.seed(), *fresh);
         project_grid(cam, *fresh);
         if (prim.moves() && dims.time) dice_motion_keys(piece, d.nu, d.nv, cam, *fresh);
         if (ctx.grids && ctx.grids->insert(key, fresh)) ++st.grids_shaded_again;

@@ -1,21 +1,53 @@
 #include "common/reyes/shade.h"
 
 #include <cmath>
+#include <cstring>
+
+#include "common/core/sample_hash.h"
+#include "common/shading/vm_shaders.h"
 
 #include "common/shading/surface_shader.h"
 
 namespace reyes {
 
-void shade_grid(const Scene& scene, const Attributes& attrs, Grid& g) {
-  std::vector<const LightShader*> lights;
-  lights.reserve(attrs.lights.size());
-  for (int i : attrs.lights) lights.push_back(&scene.lights[i]);
-  attrs.surface->shade(g, lights, scene.camera.perspective());
+namespace {
+
+uint64_t piece_seed(const Scene& scene, const Piece& piece, uint32_t frame_seed) {
+  const uint32_t prim = static_cast<uint32_t>(piece.prim - scene.primitives.data());
+  uint32_t h = hash_combine(frame_seed, prim);
+  const double r[4] = {piece.range.u0, piece.range.u1, piece.range.v0, piece.range.v1};
+  for (double x : r) {
+    uint64_t bits;
+    std::memcpy(&bits, &x, sizeof bits);
+    h = hash_combine(hash_combine(h, static_cast<uint32_t>(bits)), static_cast<uint32_t>(bits >> 32));
+  }
+  return (static_cast<uint64_t>(h) << 32) | hash_combine(h, 0x5eedU);
+}
+
+}  // namespace
+
+void shade_grid(const Scene& scene, const Piece& piece, uint32_t frame_seed, Grid& g) {
+  const ScenePrimitive& prim = *piece.prim;
+  const Attributes& attrs = *prim.attrs;
+  ShadeContext ctx;
+  ctx.lights.reserve(attrs.lights.size());
+  for (int i : attrs.lights) ctx.lights.push_back(&scene.lights[i]);
+  ctx.perspective = scene.camera.perspective();
+  ctx.camera = &scene.camera;
+  ctx.spaces = &scene.spaces;
+  ctx.camera_from_object = prim.camera_from_object;
+  ctx.flip_normals = prim.shape->flip_normal;
+  ctx.seed = piece_seed(scene, piece, frame_seed);
+  ctx.loop_limit = scene.options.limits.shader_loop;
+  if (attrs.displacement) run_displacement(*attrs.displacement, g, ctx);
+  attrs.surface->shade(g, ctx);
   // A shader result that is not finite (NaN or Inf inputs) must not poison the filter.
   for (size_t i = 0; i < g.Ci.size(); ++i) {
     if (!is_finite(g.Ci[i])) g.Ci[i] = Color(0.0f);
     if (!is_finite(g.Oi[i])) g.Oi[i] = Color(1.0f);
   }
+  for (Vec3& p : g.P)
+    if (!is_finite(p)) p = Vec3(NAN);  // displaced to nowhere: its micropolygons are skipped
 }
 
 void project_grid(const Camera& camera, Grid& g) {

@@ -1,12 +1,18 @@
 #pragma once
-// Shading stage: runs the primitive's surface shader over a diced grid with its lights,
-// then projects the grid to raster space for sampling.
+// Shading stage: runs the primitive's displacement shader (which moves P and sets N), then
+// its surface shader with its lights over a diced grid; then projects the grid to raster
+// space for sampling.
+#include <cstdint>
+
 #include "common/reyes/grid.h"
+#include "common/reyes/piece.h"
 #include "common/scene/scene.h"
 
 namespace reyes {
 
-void shade_grid(const Scene& scene, const Attributes& attrs, Grid& grid);
+// `frame_seed` and the piece seed per-point randomness (random(), cellnoise offsets), so a
+// grid shades to the same values whichever bucket, thread or worker shades it.
+void shade_grid(const Scene& scene, const Piece& piece, uint32_t frame_seed, Grid& grid);
 void project_grid(const Camera& camera, Grid& grid);
 
 }  // namespace reyes

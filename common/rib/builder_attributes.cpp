@@ -121,58 +121,6 @@ void SceneBuilder::Attribute(const RibRequest& req) {
   p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
 }
 
-void SceneBuilder::LightSource(const RibRequest& req) {
-  std::string name = take_string(req, 0, "light shader name");
-  std::string handle = take_handle(req, 1);
-  ParamList p = ParamList::parse(req, 2, st_->decls);
-  const Mat4& m = st_->top().ctm;
-  LightShader L;
-  L.name = name;
-  float intensity = p.get_float("intensity", 1.0f);
-  reyes::Color lc = p.get_color("lightcolor", reyes::Color(1.0f));
-  L.color = intensity * lc;
-  bool known = true;
-  if (name == "ambientlight") {
-    L.kind = LightKind::Ambient;
-  } else if (name == "distantlight") {
-    L.kind = LightKind::Distant;
-    DVec3 from = transform_point(m, p.get_point("from", DVec3(0.0)));
-    DVec3 to = transform_point(m, p.get_point("to", DVec3(0, 0, 1)));
-    DVec3 d = to - from;
-    if (glm::length(d) == 0.0) throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
-    L.axis = Vec3(glm::normalize(d));
-  } else if (name == "pointlight") {
-    L.kind = LightKind::Point;
-    L.from = Vec3(transform_point(m, p.get_point("from", DVec3(0.0))));
-  } else if (name == "spotlight") {
-    L.kind = LightKind::Spot;
-    DVec3 from = transform_point(m, p.get_point("from", DVec3(0.0)));
-    DVec3 to = transform_point(m, p.get_point("to", DVec3(0, 0, 1)));
-    if (glm::length(to - from) == 0.0)
-      throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
-    L.from = Vec3(from);
-    L.axis = Vec3(glm::normalize(to - from));
-    float cone = p.get_float("coneangle", static_cast<float>(radians(30.0)));
-    float delta = p.get_float("conedeltaangle", static_cast<float>(radians(5.0)));
-    L.cos_outside = std::cos(cone);
-    L.cos_inside = std::cos(std::max(0.0f, cone - delta));
-    L.beam_distribution = p.get_float("beamdistribution", 2.0f);
-  } else {
-    known = false;
-    diag_.warn_once("light/" + name, req.loc.str() + ": light shader \"" + name +
-                                         "\" is not available (built in: ambientlight, "
-                                         "distantlight, pointlight, spotlight); light ignored");
-  }
-  int index = -1;
-  if (known) {
-    index = static_cast<int>(st_->lights.size());
-    st_->lights.push_back(L);
-    p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
-  }
-  st_->light_handles[handle] = index;
-  if (index >= 0) st_->mut_attrs().lights.push_back(index);
-}
-
 void SceneBuilder::Illuminate(const RibRequest& req) {
   std::string handle = take_handle(req, 0);
   std::vector<double> n;
@@ -185,30 +133,6 @@ void SceneBuilder::Illuminate(const RibRequest& req) {
   auto pos = std::find(lights.begin(), lights.end(), it->second);
   if (n[0] != 0 && pos == lights.end()) lights.push_back(it->second);
   if (n[0] == 0 && pos != lights.end()) lights.erase(pos);
-}
-
-void SceneBuilder::Surface(const RibRequest& req) {
-  std::string name = take_string(req, 0, "surface shader name");
-  ParamList p = ParamList::parse(req, 1, st_->decls);
-  auto shader = make_standard_surface(name, p);
-  if (!shader) {
-    diag_.warn_once("surface/" + name,
-                    req.loc.str() + ": surface shader \"" + name +
-                        "\" is not available (built in: constant, matte, metal, shinymetal, "
-                        "plastic, paintedplastic, defaultsurface, null); using defaultsurface");
-    shader = make_standard_surface("defaultsurface", ParamList());
-  } else {
-    p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
-  }
-  st_->mut_attrs().surface = std::move(shader);
-}
-
-void SceneBuilder::Displacement(const RibRequest& req) {
-  std::string name = take_string(req, 0, "displacement shader name");
-  auto p = std::make_shared<ParamList>(ParamList::parse(req, 1, st_->decls));
-  diag_.warn_once("displacement/" + name, req.loc.str() + ": displacement shader \"" + name +
-                                              "\" recorded but not run (no shading language yet)");
-  st_->mut_attrs().displacement = ShaderBinding{name, std::move(p), req.loc};
 }
 
 void SceneBuilder::Basis(const RibRequest& req) {

@@ -69,6 +69,7 @@ void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes,
     p.attrs = attrs;
     p.maybe_transparent = attrs->maybe_transparent();
     p.loc = req.loc;
+    p.camera_from_object = gs.ctm;
     for (const ShapeVar& v : s->vars)
       if (v.name == "Os") p.maybe_transparent = true;
     st_->primitives.push_back(std::move(p));

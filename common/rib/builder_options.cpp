@@ -215,6 +215,7 @@ void SceneBuilder::Option(const RibRequest& req) {
     int_limit("pixelsamples", L.max_pixel_samples, 1, 1024);
     int_limit("fragments", L.max_fragments_per_sample, 1, 1 << 20);
     int_limit("archivedepth", L.max_archive_depth, 1, 1024);
+    int_limit("shaderloop", L.shader_loop, 1, 1 << 30);
     if (const Param* q = p.find("othreshold"); q && !q->nums.empty())
       L.othreshold = static_cast<float>(std::clamp(q->nums[0], 0.0, 1.0));
     if (const Param* q = p.find("imagepixels"); q && !q->nums.empty())
@@ -225,6 +226,8 @@ void SceneBuilder::Option(const RibRequest& req) {
       L.max_rib_bytes = static_cast<long long>(q->nums[0]);
     if (const Param* q = p.find("bucketsplits"); q && !q->nums.empty())
       L.max_bucket_splits = std::max(1LL, static_cast<long long>(q->nums[0]));
+  } else if (name == "searchpath") {
+    set_search_path(p, req);
   } else {
     for (const Param& prm : p.params()) p.mark_used(prm.name);
     diag_.warn_once("option/" + name,

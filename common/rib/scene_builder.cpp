@@ -6,6 +6,7 @@
 #include "common/rib/parser.h"
 #include "common/rib/scene_builder_state.h"
 #include "common/rib/tokenizer.h"
+#include "common/shading/shader_library.h"
 #include "common/shading/surface_shader.h"
 
 namespace reyes {
@@ -48,7 +49,10 @@ std::string take_handle(const RibRequest& req, size_t index) {
 }
 
 SceneBuilder::SceneBuilder(std::filesystem::path root_dir, Diagnostics& diag)
-    : st_(std::make_unique<State>()), root_dir_(std::move(root_dir)), diag_(diag) {
+    : st_(std::make_unique<State>()),
+      root_dir_(std::move(root_dir)),
+      diag_(diag),
+      shaders_(std::make_unique<ShaderLibrary>()) {
   State::GraphicsState gs;
   gs.attrs = std::make_shared<Attributes>();
   gs.attrs->surface = make_standard_surface("defaultsurface", ParamList());
@@ -334,6 +338,8 @@ void SceneBuilder::emit_frame(const SourceLoc& loc) {
   scene->options.frame_number = st_->frame_number;
   scene->camera = Camera(scene->options);
   scene->lights = st_->lights;
+  scene->spaces.camera_from_world = st_->camera_from_world;
+  scene->spaces.camera_from_named = st_->coordsys;
   scene->primitives = std::move(st_->primitives);
   scene->source = loc.file;
   st_->primitives.clear();

@@ -15,6 +15,9 @@
 
 namespace reyes {
 
+class ShaderLibrary;
+struct ShaderInstance;
+
 enum class ErrorPolicy { Abort, Print, Ignore };
 
 struct BuildResult {
@@ -129,10 +132,19 @@ class SceneBuilder : public RibTarget {
   // Warns (naming file:line and the variable) and returns true for a shape with NaN or Inf.
   bool drop_if_nonfinite(const Shape& s, const RibRequest& req);
   void emit_frame(const SourceLoc& loc);
+  // Shaders (builder_shaders.cpp): the shading-language shader `name` of type `kind` bound
+  // to `params`, or null when no NAME.sl is on the search path. A source that does not
+  // compile, or is of another type, is an error.
+  std::shared_ptr<const ShaderInstance> find_shader(const std::string& name, int kind,
+                                                    const ParamList& params, const RibRequest& req);
+  std::vector<std::filesystem::path> shader_dirs() const;
+  void set_search_path(const ParamList& p, const RibRequest& req);
+  void builtin_light(LightShader& L, const ParamList& p, const RibRequest& req, bool& known);
 
   std::unique_ptr<State> st_;
   std::filesystem::path root_dir_;
   Diagnostics& diag_;
+  std::unique_ptr<ShaderLibrary> shaders_;
 };
 
 }  // namespace reyes

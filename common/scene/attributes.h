@@ -12,13 +12,9 @@
 namespace reyes {
 
 class SurfaceShader;
+struct ShaderInstance;
 class ParamList;
 
-struct ShaderBinding {
-  std::string name;
-  std::shared_ptr<const ParamList> params;
-  SourceLoc loc;
-};
 
 struct Attributes {
   Color color{1.0f};
@@ -29,7 +25,7 @@ struct Attributes {
   bool matte = false;
   bool smooth_shading = true;  // ShadingInterpolation "smooth" (default here) or "constant"
   std::shared_ptr<const SurfaceShader> surface;
-  ShaderBinding displacement;       // recorded; run by the shading-language work
+  std::shared_ptr<const ShaderInstance> displacement;  // a shading-language displacement
   double displacement_bound = 0.0;  // camera-space units
   // True only when a displacement shader will really run: the bound grows only then.
   bool displaces = false;

@@ -22,6 +22,10 @@ Camera::Camera(const Options& opt) {
   double scale = 1.0;
   if (perspective_) scale = 1.0 / std::tan(radians(opt.fov) * 0.5);
   // screen = scale * (x/z, y/z); raster = (screen - l) / (r - l) * xres, flipped in y.
+  scale_ = scale;
+  sl_ = l, sr_ = r, sb_ = b, st_ = t;
+  xres_ = opt.xres;
+  yres_ = opt.yres;
   ax_ = scale * opt.xres / (r - l);
   bx_ = -l * opt.xres / (r - l);
   ay_ = -scale * opt.yres / (t - b);
@@ -70,6 +74,38 @@ bool Camera::outside_frustum(const Box3& cb, const PixelRect& r) const {
     if (all_out) return true;
   }
   return false;
+}
+
+Mat4 Camera::screen_from_camera() const {
+  Mat4 m(0.0);  // glm: m[column][row]
+  m[0][0] = scale_;
+  m[1][1] = scale_;
+  if (!perspective_) {
+    m[2][2] = 1.0;
+    m[3][3] = 1.0;
+    return m;
+  }
+  const double f = far_, n = near_;
+  m[2][2] = f / (f - n);
+  m[3][2] = -f * n / (f - n);
+  m[2][3] = 1.0;  // w = z
+  return m;
+}
+
+Mat4 Camera::ndc_from_screen() const {
+  Mat4 m(1.0);
+  m[0][0] = 1.0 / (sr_ - sl_);
+  m[3][0] = -sl_ / (sr_ - sl_);
+  m[1][1] = -1.0 / (st_ - sb_);
+  m[3][1] = st_ / (st_ - sb_);
+  return m;
+}
+
+Mat4 Camera::raster_from_ndc() const {
+  Mat4 m(1.0);
+  m[0][0] = xres_;
+  m[1][1] = yres_;
+  return m;
 }
 
 }  // namespace reyes

@@ -21,6 +21,12 @@ class Camera {
     }
     return DVec3(ax_ * p.x + bx_, ay_ * p.y + by_, p.z);
   }
+  // The projective spaces of the shading language, as column-vector matrices: screen from
+  // camera (perspective divide by camera z; screen z = far (z - near) / (z (far - near))),
+  // NDC from screen ([0,1] over the screen window, y down), raster from NDC (pixels).
+  Mat4 screen_from_camera() const;
+  Mat4 ndc_from_screen() const;
+  Mat4 raster_from_ndc() const;
   // The pixels of the output image (the crop window), in full-frame raster coordinates.
   const PixelRect& image_rect() const { return image_rect_; }
   double near_clip() const { return near_; }
@@ -50,6 +56,8 @@ class Camera {
   bool perspective_ = false;
   double ax_ = 1, bx_ = 0, ay_ = 1, by_ = 0;
   double near_ = 1e-10, far_ = 1e30;
+  double scale_ = 1, sl_ = -1, sr_ = 1, sb_ = -1, st_ = 1;  // projection scale, screen window
+  int xres_ = 640, yres_ = 480;
   PixelRect image_rect_;
   bool lens_ = false;
   double coc_x_ = 0, coc_y_ = 0, inv_fd_ = 0;

@@ -45,12 +45,16 @@ struct Limits {
   long long max_bucket_bytes = 512LL << 20;  // "bucketmemory"
   long long max_rib_bytes = 1LL << 30;       // "ribbytes"
   long long max_bucket_splits = 100000;      // "bucketsplits": splits one bucket may make
+  int shader_loop = 1000000;                 // "shaderloop": iterations of one shader loop
 };
 
 enum class ProjectionKind { Perspective, Orthographic };
 
 struct Options {
   int xres = 640, yres = 480;
+  // Option "searchpath" "shader": absolute folders, in order ("@" expands to the shipped
+  // shaders/ folder, "&" to the previous value).
+  std::vector<std::string> shader_path;
   float pixel_aspect = 1.0f;
   std::optional<float> frame_aspect;
   std::optional<std::array<double, 4>> screen_window;  // left right bottom top

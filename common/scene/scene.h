@@ -9,6 +9,7 @@
 #include "common/scene/camera.h"
 #include "common/scene/options.h"
 #include "common/shading/light.h"
+#include "common/shading/shading_env.h"
 
 namespace reyes {
 
@@ -19,6 +20,7 @@ struct ScenePrimitive {
   std::vector<float> times;
   bool moves() const { return keys.size() > 1; }
   SourceLoc loc;  // where the scene made it, for error messages
+  Mat4 camera_from_object{1.0};  // the transform it was made with ("object" space)
   std::shared_ptr<const Attributes> attrs;
   // Whether any sample of this primitive can be less than fully opaque (A-buffer needed).
   bool maybe_transparent = false;
@@ -27,6 +29,7 @@ struct ScenePrimitive {
 struct Scene {
   Options options;
   Camera camera;
+  SpaceSet spaces;  // world and CoordinateSystem spaces, for the shading language
   std::vector<LightShader> lights;
   std::vector<ScenePrimitive> primitives;
   std::string source;  // the RIB file the frame came from

@@ -11,7 +11,8 @@ void illuminance(const std::vector<const LightShader*>& lights, const std::vecto
   out.ambient.assign(n, Color(0.0f));
   out.diffuse.assign(want_diffuse ? n : 0, Color(0.0f));
   out.specular.assign(want_specular ? n : 0, Color(0.0f));
-  const float inv_rough = roughness > 0.0f ? 1.0f / roughness : 1e6f;
+  // Exponent 1/(roughness/8), as PRMan, BMRT, Aqsis and Pixie use (the spec says 1/roughness).
+  const float inv_rough = roughness > 0.0f ? 8.0f / roughness : 1e6f;
   std::vector<Vec3> L;
   std::vector<Color> Cl;
   for (const LightShader* light : lights) {

@@ -1,11 +1,14 @@
 #pragma once
 // The standard light sources (RISpec Appendix A), evaluated over a whole grid at once.
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "common/core/math.h"
 
 namespace reyes {
+
+struct ShaderInstance;
 
 enum class LightKind { Ambient, Distant, Point, Spot };
 
@@ -18,6 +21,10 @@ struct LightShader {
   Vec3 axis{0.0f, 0.0f, 1.0f};                  // normalized from -> to, camera space
   float cos_outside = 0.0f, cos_inside = 0.0f;  // spotlight cone
   float beam_distribution = 2.0f;
+  // A light written in the shading language: runs on the VM (kind is then ignored).
+  std::shared_ptr<const ShaderInstance> vm;
+  std::vector<std::string> categories;  // __category, comma-separated in the RIB
+  bool nondiffuse = false, nonspecular = false;
 };
 
 // Computes for every point: L (from surface to light, unnormalized, as in RSL) and Cl.

@@ -39,7 +39,7 @@ class StandardSurface : public SurfaceShader {
 class ConstantSurface : public StandardSurface {
  public:
   ConstantSurface() : StandardSurface("constant") {}
-  void shade(Grid& g, const std::vector<const LightShader*>&, bool) const override {
+  void shade(Grid& g, const ShadeContext&) const override {
     const size_t n = g.P.size();
     g.Ci.resize(n);
     g.Oi.resize(n);
@@ -54,7 +54,7 @@ class NullSurface : public StandardSurface {
  public:
   NullSurface() : StandardSurface("null") {}
   // Writes no colour; the surface still occludes with its opacity (shadow and depth passes).
-  void shade(Grid& g, const std::vector<const LightShader*>&, bool) const override {
+  void shade(Grid& g, const ShadeContext&) const override {
     const size_t n = g.P.size();
     g.Ci.assign(n, Color(0.0f));
     g.Oi.resize(n);
@@ -68,7 +68,8 @@ class DefaultSurface : public StandardSurface {
       : StandardSurface("defaultsurface"),
         Kd_(p.get_float("Kd", 0.8f)),
         Ka_(p.get_float("Ka", 0.2f)) {}
-  void shade(Grid& g, const std::vector<const LightShader*>&, bool perspective) const override {
+  void shade(Grid& g, const ShadeContext& ctx) const override {
+    const bool perspective = ctx.perspective;
     const size_t n = g.P.size();
     g.Ci.resize(n);
     g.Oi.resize(n);
@@ -97,8 +98,9 @@ class LitSurface : public StandardSurface {
   };
   LitSurface(std::string name, Params p) : StandardSurface(std::move(name)), p_(p) {}
 
-  void shade(Grid& g, const std::vector<const LightShader*>& lights,
-             bool perspective) const override {
+  void shade(Grid& g, const ShadeContext& ctx) const override {
+    const bool perspective = ctx.perspective;
+    const auto& lights = ctx.lights;
     const size_t n = g.P.size();
     std::vector<Vec3> Nf, V;
     facing_vectors(g, perspective, Nf, V);

@@ -7,18 +7,31 @@
 #include "common/core/diagnostics.h"
 #include "common/reyes/grid.h"
 #include "common/shading/light.h"
+#include "common/shading/shading_env.h"
 
 namespace reyes {
 
 class ParamList;
+class Camera;
+
+// What shading one grid needs besides the grid: its lights and where it is.
+struct ShadeContext {
+  std::vector<const LightShader*> lights;
+  bool perspective = true;
+  const Camera* camera = nullptr;
+  const SpaceSet* spaces = nullptr;
+  Mat4 camera_from_object{1.0};
+  bool flip_normals = false;
+  uint64_t seed = 0;  // (primitive, piece, frame): per-point randomness depends on nothing else
+  int loop_limit = 100000;
+};
 
 class SurfaceShader {
  public:
   virtual ~SurfaceShader() = default;
   virtual const std::string& name() const = 0;
   // Grid inputs: P, N, Ng, Cs, Os, s, t (camera space). Outputs: Ci, Oi.
-  virtual void shade(Grid& grid, const std::vector<const LightShader*>& lights,
-                     bool perspective) const = 0;
+  virtual void shade(Grid& grid, const ShadeContext& ctx) const = 0;
 };
 
 // The RenderMan standard surfaces (RISpec Appendix A) built in: constant, matte, metal,

@@ -1,0 +1,209 @@
+// Shader requests: Surface, Displacement, LightSource, and Option "searchpath" "shader".
+// A name found as NAME.sl on the search path (or in the folder of the RIB file) runs on the
+// shading-language VM; otherwise the built-in shaders answer for the standard names.
+#include <algorithm>
+
+#include "common/rib/scene_builder.h"
+#include "common/rib/scene_builder_state.h"
+#include "common/shading/shader_instance.h"
+#include "common/shading/shader_library.h"
+#include "common/shading/surface_shader.h"
+#include "common/shading/vm_shaders.h"
+#include "common/sl/builtins.h"
+
+namespace reyes {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> split_path(const std::string& s) {
+  std::vector<std::string> out;
+  for (size_t b = 0; b <= s.size();) {
+    size_t e = s.find(':', b);
+    if (e == std::string::npos) e = s.size();
+    if (e > b) out.push_back(s.substr(b, e - b));
+    b = e + 1;
+  }
+  return out;
+}
+
+std::string shipped_shaders() {
+#ifdef REYES_SHADER_DIR
+  return REYES_SHADER_DIR;
+#else
+  return "shaders";
+#endif
+}
+
+// Library calls whose results are defaults until the texture layer and ray tracing land.
+void warn_placeholders(Diagnostics& diag, const sl::Program& p, const SourceLoc& loc) {
+  static constexpr const char* kNames[] = {"texture", "environment", "shadow", "bump", "trace"};
+  for (const sl::Block& b : p.blocks)
+    for (const sl::Instr& i : b.code) {
+      if (i.op != sl::Op::Call) continue;
+      const std::string& n = sl::builtins()[i.impl].name;
+      if (std::find(std::begin(kNames), std::end(kNames), n) == std::end(kNames)) continue;
+      const std::string what = n == "trace" ? "there is no ray tracing yet; it returns 0"
+                               : n == "shadow" ? "maps are not read yet; it returns 0 (no occlusion)"
+                                               : "maps are not read yet; it returns 0";
+      diag.warn_once("shader-placeholder/" + p.name + "/" + n,
+                     loc.str() + ": shader \"" + p.name + "\" (" + p.where(i.at) + ") calls " + n +
+                         "(): " + what);
+    }
+}
+
+}  // namespace
+
+void SceneBuilder::set_search_path(const ParamList& p, const RibRequest& req) {
+  if (const Param* sp = p.find("shader"); sp && !sp->strs.empty()) {
+    const fs::path base = st_->file_stack.empty() ? root_dir_ : st_->file_stack.back().parent_path();
+    std::vector<std::string> next;
+    for (const std::string& e : split_path(sp->strs[0])) {
+      if (e == "&") next.insert(next.end(), st_->options.shader_path.begin(), st_->options.shader_path.end());
+      else if (e == "@") next.push_back(shipped_shaders());
+      else next.push_back(fs::path(e).is_absolute() ? e : (base / e).lexically_normal().string());
+    }
+    st_->options.shader_path = std::move(next);
+  }
+  for (const char* other : {"texture", "archive", "display", "procedural", "resource"})
+    if (p.find(other)) {
+      p.mark_used(other);
+      diag_.warn_once(std::string("searchpath/") + other,
+                      req.loc.str() + ": Option \"searchpath\" \"" + other + "\" is not used yet");
+    }
+}
+
+std::vector<fs::path> SceneBuilder::shader_dirs() const {
+  std::vector<fs::path> dirs(st_->options.shader_path.begin(), st_->options.shader_path.end());
+  dirs.push_back(st_->file_stack.empty() ? root_dir_ : st_->file_stack.back().parent_path());
+  return dirs;
+}
+
+std::shared_ptr<const ShaderInstance> SceneBuilder::find_shader(const std::string& name, int kind,
+                                                                const ParamList& params,
+                                                                const RibRequest& req) {
+  const std::vector<fs::path> dirs = shader_dirs();
+  ShaderLibrary::Lookup found = ShaderLibrary::find(name, root_dir_, dirs);
+  if (found.path.empty()) return nullptr;
+  auto compiled = shaders_->load(found, dirs);
+  for (const sl::SlMessage& m : compiled->messages)
+    if (!m.error) diag_.warn_once("sl/" + m.text, m.text);
+  if (!compiled->program)
+    throw SceneError(req.loc, req.name, "shader \"" + name + "\" does not compile: " + compiled->first_error());
+  const sl::Program& prog = *compiled->program;
+  if (static_cast<int>(prog.kind) != kind)
+    throw SceneError(req.loc, req.name, found.path.string() + " is a " + sl::shader_kind_name(prog.kind) +
+                                            " shader, not a " +
+                                            sl::shader_kind_name(static_cast<sl::ShaderKind>(kind)) + " shader");
+  warn_placeholders(diag_, prog, req.loc);
+  auto warn = [&](const std::string& w) { diag_.warn_once("shader-param/" + w, w); };
+  return make_shader_instance(compiled->program, params, st_->top().ctm, req.loc, warn);
+}
+
+void SceneBuilder::Surface(const RibRequest& req) {
+  std::string name = take_string(req, 0, "surface shader name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  std::shared_ptr<const SurfaceShader> shader;
+  if (auto inst = find_shader(name, static_cast<int>(sl::ShaderKind::Surface), p, req))
+    shader = make_vm_surface(std::move(inst));
+  else
+    shader = make_standard_surface(name, p);
+  if (!shader) {
+    std::string dirs;
+    for (const fs::path& d : shader_dirs()) dirs += (dirs.empty() ? "" : ":") + d.string();
+    diag_.warn_once("surface/" + name,
+                    req.loc.str() + ": surface shader \"" + name + "\" not found (looked for " + name +
+                        ".sl in " + dirs + "; built in: constant, matte, metal, shinymetal, plastic, "
+                        "paintedplastic, defaultsurface, null); using defaultsurface");
+    shader = make_standard_surface("defaultsurface", ParamList());
+  } else {
+    p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  }
+  st_->mut_attrs().surface = std::move(shader);
+}
+
+void SceneBuilder::Displacement(const RibRequest& req) {
+  std::string name = take_string(req, 0, "displacement shader name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  auto inst = find_shader(name, static_cast<int>(sl::ShaderKind::Displacement), p, req);
+  auto& a = st_->mut_attrs();
+  if (!inst) {
+    std::string dirs;
+    for (const fs::path& d : shader_dirs()) dirs += (dirs.empty() ? "" : ":") + d.string();
+    diag_.warn_once("displacement/" + name, req.loc.str() + ": displacement shader \"" + name +
+                                                "\" not found (looked for " + name + ".sl in " + dirs +
+                                                "); no displacement");
+    a.displacement.reset();
+    a.displaces = false;
+    return;
+  }
+  p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  a.displacement = std::move(inst);
+  a.displaces = true;
+}
+
+void SceneBuilder::LightSource(const RibRequest& req) {
+  std::string name = take_string(req, 0, "light shader name");
+  std::string handle = take_handle(req, 1);
+  ParamList p = ParamList::parse(req, 2, st_->decls);
+  LightShader L;
+  L.name = name;
+  bool known = true;
+  if (auto inst = find_shader(name, static_cast<int>(sl::ShaderKind::Light), p, req)) {
+    L.vm = std::move(inst);
+  } else {
+    builtin_light(L, p, req, known);
+  }
+  int index = -1;
+  if (known) {
+    index = static_cast<int>(st_->lights.size());
+    st_->lights.push_back(L);
+    p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  }
+  st_->light_handles[handle] = index;
+  if (index >= 0) st_->mut_attrs().lights.push_back(index);
+}
+
+void SceneBuilder::builtin_light(LightShader& L, const ParamList& p, const RibRequest& req, bool& known) {
+  const Mat4& m = st_->top().ctm;
+  const std::string& name = L.name;
+  float intensity = p.get_float("intensity", 1.0f);
+  reyes::Color lc = p.get_color("lightcolor", reyes::Color(1.0f));
+  L.color = intensity * lc;
+  if (name == "ambientlight") {
+    L.kind = LightKind::Ambient;
+  } else if (name == "distantlight") {
+    L.kind = LightKind::Distant;
+    DVec3 from = transform_point(m, p.get_point("from", DVec3(0.0)));
+    DVec3 to = transform_point(m, p.get_point("to", DVec3(0, 0, 1)));
+    DVec3 d = to - from;
+    if (glm::length(d) == 0.0) throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
+    L.axis = Vec3(glm::normalize(d));
+  } else if (name == "pointlight") {
+    L.kind = LightKind::Point;
+    L.from = Vec3(transform_point(m, p.get_point("from", DVec3(0.0))));
+  } else if (name == "spotlight") {
+    L.kind = LightKind::Spot;
+    DVec3 from = transform_point(m, p.get_point("from", DVec3(0.0)));
+    DVec3 to = transform_point(m, p.get_point("to", DVec3(0, 0, 1)));
+    if (glm::length(to - from) == 0.0) throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
+    L.from = Vec3(from);
+    L.axis = Vec3(glm::normalize(to - from));
+    float cone = p.get_float("coneangle", static_cast<float>(radians(30.0)));
+    float delta = p.get_float("conedeltaangle", static_cast<float>(radians(5.0)));
+    L.cos_outside = std::cos(cone);
+    L.cos_inside = std::cos(std::max(0.0f, cone - delta));
+    L.beam_distribution = p.get_float("beamdistribution", 2.0f);
+  } else {
+    known = false;
+    std::string dirs;
+    for (const fs::path& d : shader_dirs()) dirs += (dirs.empty() ? "" : ":") + d.string();
+    diag_.warn_once("light/" + name, req.loc.str() + ": light shader \"" + name + "\" not found (looked for " +
+                                         name + ".sl in " + dirs +
+                                         "; built in: ambientlight, distantlight, pointlight, "
+                                         "spotlight); light ignored");
+  }
+}
+
+}  // namespace reyes

@@ -1,0 +1,128 @@
+#include "common/shading/grid_lights.h"
+
+#include <algorithm>
+#include <cstring>
+
+#include "common/shading/shader_instance.h"
+#include "common/shading/vm.h"
+
+namespace reyes {
+
+namespace {
+
+void fill(std::vector<float> (&dst)[3], int n, float v) {
+  for (auto& c : dst) c.assign(n, v);
+}
+
+// A built-in light (light.cpp) over the grid, converted to the SoA layout.
+void builtin_light(const LightShader& light, const float* const P[3], bool varying, int n, LightResult& out) {
+  std::vector<Vec3> pos(n), L;
+  std::vector<Color> Cl;
+  for (int k = 0; k < n; ++k) {
+    const int s = varying ? k : 0;
+    pos[k] = Vec3(P[0][s], P[1][s], P[2][s]);
+  }
+  illuminate(light, pos, L, Cl);
+  fill(out.L, n, 0.0f);
+  fill(out.Cl, n, 0.0f);
+  fill(out.Ol, n, 1.0f);
+  for (int k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c) out.L[c][k] = L[k][c], out.Cl[c][k] = Cl[k][c];
+  out.ambient = light.kind == LightKind::Ambient;
+}
+
+void read_global(const ShaderRun& run, const char* name, int n, float sign, std::vector<float> (&dst)[3]) {
+  const int r = run.global(name);
+  for (int c = 0; c < 3; ++c) {
+    dst[c].resize(n);
+    if (r < 0) {
+      std::fill(dst[c].begin(), dst[c].end(), 0.0f);
+      continue;
+    }
+    const float* s = run.reg(r, c);
+    for (int k = 0; k < n; ++k) dst[c][k] = sign * s[run.varying(r) ? k : 0];
+  }
+}
+
+float param_float(const ShaderRun& run, const char* name) {
+  const int k = run.find_param(name);
+  return k < 0 ? 0.0f : run.reg(run.program().params[k].reg)[0];
+}
+
+}  // namespace
+
+GridLights::~GridLights() = default;
+
+std::vector<LightResult>& GridLights::at(const ShadingEnv& env, const float* const P[3], bool varying,
+                                         const float* const N[3], bool n_varying) {
+  const int n = env.n;
+  const size_t len = varying ? static_cast<size_t>(n) : 1;
+  bool same = valid_ && cached_P_.size() == 3 * len;
+  for (int c = 0; c < 3 && same; ++c)
+    same = std::memcmp(cached_P_.data() + c * len, P[c], len * sizeof(float)) == 0;
+  if (!same) {
+    cached_P_.resize(3 * len);
+    for (int c = 0; c < 3; ++c) std::memcpy(cached_P_.data() + c * len, P[c], len * sizeof(float));
+    evaluate(env, P, varying, N, n_varying);
+    valid_ = true;
+  }
+  return results_;
+}
+
+void GridLights::evaluate(const ShadingEnv& surface_env, const float* const P[3], bool varying,
+                          const float* const N[3], bool n_varying) {
+  const int n = surface_env.n;
+  results_.clear();
+  envs_.clear();
+  results_.resize(lights_.size());
+  for (size_t li = 0; li < lights_.size(); ++li) {
+    const LightShader& light = *lights_[li];
+    LightResult& out = results_[li];
+    out.categories = light.categories;
+    out.nondiffuse = light.nondiffuse;
+    out.nonspecular = light.nonspecular;
+    if (!light.vm) {
+      builtin_light(light, P, varying, n, out);
+      continue;
+    }
+    auto owned = std::make_unique<ShadingEnv>(surface_env);
+    owned->camera_from_shader = light.vm->camera_from_shader;
+    owned->lights = nullptr;
+    owned->others.clear();
+    auto run = std::make_unique<ShaderRun>(light.vm->program, *owned);
+    light.vm->bind(*run, nullptr);
+    std::vector<float> soa(3 * static_cast<size_t>(n));
+    for (const char* g : {"Ps", "P"}) {
+      const int r = run->global(g);
+      if (r < 0) continue;
+      for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < n; ++k) soa[c * n + k] = P[c][varying ? k : 0];
+      run->set_varying(r, soa.data());
+    }
+    if (int r = run->global("N"); r >= 0) {
+      for (int c = 0; c < 3; ++c)
+        for (int k = 0; k < n; ++k) soa[c * n + k] = N[c][n_varying ? k : 0];
+      run->set_varying(r, soa.data());
+    }
+    run->run();
+    read_global(*run, "L", n, -1.0f, out.L);
+    read_global(*run, "Cl", n, 1.0f, out.Cl);
+    read_global(*run, "Ol", n, 1.0f, out.Ol);
+    out.ambient = !light.vm->program->has_illuminate;
+    out.nondiffuse = out.nondiffuse || param_float(*run, "__nondiffuse") != 0.0f;
+    out.nonspecular = out.nonspecular || param_float(*run, "__nonspecular") != 0.0f;
+    if (int k = run->find_param("__category"); k >= 0 && out.categories.empty()) {
+      std::string cats = run->str(run->program().params[k].reg);
+      for (size_t b = 0; b <= cats.size();) {
+        size_t e = cats.find(',', b);
+        if (e == std::string::npos) e = cats.size();
+        if (e > b) out.categories.push_back(cats.substr(b, e - b));
+        b = e + 1;
+      }
+    }
+    out.run = std::move(run);
+    envs_.push_back(std::move(owned));
+  }
+}
+
+}  // namespace reyes

@@ -1,0 +1,47 @@
+#pragma once
+// The lights of one grid, evaluated once per shading position and kept for every
+// lighting call of the surface shader (ambient, diffuse, specular, phong, illuminance).
+// Built-in lights run as C++; shading-language lights run on the VM.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/shading/light.h"
+#include "common/shading/shading_env.h"
+
+namespace reyes {
+
+class ShaderRun;
+
+struct LightResult {
+  std::vector<float> L[3];   // from the surface towards the light (unnormalized), per point
+  std::vector<float> Cl[3];
+  std::vector<float> Ol[3];
+  bool ambient = false;      // no illuminate or solar: counted by ambient() only
+  bool nondiffuse = false, nonspecular = false;
+  std::vector<std::string> categories;
+  std::unique_ptr<ShaderRun> run;  // a VM light's registers (lightsource() reads them)
+};
+
+class GridLights {
+ public:
+  explicit GridLights(const std::vector<const LightShader*>& lights) : lights_(lights) {}
+  ~GridLights();
+
+  // Every light evaluated at surface positions P (three arrays of n, or one point when
+  // not varying). Recomputed only when P changes.
+  std::vector<LightResult>& at(const ShadingEnv& surface_env, const float* const P[3], bool varying,
+                               const float* const N[3], bool n_varying);
+
+ private:
+  void evaluate(const ShadingEnv& env, const float* const P[3], bool varying, const float* const N[3],
+                bool n_varying);
+
+  std::vector<const LightShader*> lights_;
+  std::vector<LightResult> results_;
+  std::vector<std::unique_ptr<ShadingEnv>> envs_;  // the environments the light runs use
+  std::vector<float> cached_P_;
+  bool valid_ = false;
+};
+
+}  // namespace reyes

@@ -1,0 +1,67 @@
+#include "common/shading/shader_library.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "common/core/sha256.h"
+
+namespace reyes {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::optional<std::string> read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool is_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec);
+}
+
+}  // namespace
+
+ShaderLibrary::Lookup ShaderLibrary::find(const std::string& name, const fs::path& scene_root,
+                                          const std::vector<fs::path>& dirs) {
+  if (name.empty() || name.find('/') != std::string::npos || name.find('\\') != std::string::npos ||
+      name == "." || name == "..")
+    return {};
+  const std::string file = name + ".sl";
+  fs::path bundled = scene_root / kBundledShaderDir / file;
+  if (!scene_root.empty() && is_file(bundled)) return {bundled, true};
+  for (const fs::path& d : dirs)
+    if (is_file(d / file)) return {d / file, false};
+  return {};
+}
+
+std::shared_ptr<const sl::CompileResult> ShaderLibrary::load(const Lookup& found,
+                                                             const std::vector<fs::path>& dirs) {
+  auto text = read_text(found.path);
+  if (!text) {
+    auto r = std::make_shared<sl::CompileResult>();
+    r->messages.push_back({true, found.path.string() + ": cannot read"});
+    return r;
+  }
+  // The key covers the text and, for sources with includes, the folders they come from.
+  std::string key = sha256_hex(*text) + (found.preprocessed ? "|pp" : "|" + found.path.string());
+  for (const fs::path& d : dirs) key += "|" + d.string();
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    auto it = by_hash_.find(key);
+    if (it != by_hash_.end()) return it->second;
+  }
+  std::vector<std::string> inc;
+  for (const fs::path& d : dirs) inc.push_back(d.string());
+  auto r = std::make_shared<sl::CompileResult>(
+      found.preprocessed ? sl::compile_text(*text, found.path.string())
+                         : sl::compile_file(found.path.string(), inc));
+  std::lock_guard<std::mutex> lock(mu_);
+  return by_hash_.emplace(key, r).first->second;
+}
+
+}  // namespace reyes

@@ -1,0 +1,42 @@
+#pragma once
+// Finds and compiles the shaders a scene names. A name is looked up as NAME.sl in a farm
+// bundle's ready-preprocessed shaders (BUNDLED_SHADER_DIR under the scene folder, written
+// by the bundle packer), then in the given folders in order. Sources are compiled on first
+// use and kept by the hash of their text, so each source compiles once per library.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/sl/compile.h"
+
+namespace reyes {
+
+// Where a bundle keeps the preprocessed shader sources of its scene (relative to the scene
+// folder). Preprocessed text needs no include files on the worker.
+inline constexpr const char* kBundledShaderDir = ".reyes-shaders";
+
+class ShaderLibrary {
+ public:
+  struct Lookup {
+    std::filesystem::path path;  // empty: not found
+    bool preprocessed = false;   // a bundled shader: compile without the preprocessor
+  };
+  // Finds NAME.sl for `name` (bundled first, then `dirs`).
+  static Lookup find(const std::string& name, const std::filesystem::path& scene_root,
+                     const std::vector<std::filesystem::path>& dirs);
+
+  // Compiles (or takes from the cache) the file found; include folders are the file's own
+  // folder and `dirs`.
+  std::shared_ptr<const sl::CompileResult> load(const Lookup& found,
+                                                const std::vector<std::filesystem::path>& dirs);
+
+ private:
+  std::mutex mu_;
+  std::map<std::string, std::shared_ptr<const sl::CompileResult>> by_hash_;
+};
+
+}  // namespace reyes

@@ -1,0 +1,9 @@
+/* bumpy: bumps from the intensity of a texture map, along the normal. */
+displacement bumpy(float Km = 1; string texturename = "";)
+{
+    float amp = 0;
+    if (texturename != "")
+        amp = Km * float texture(texturename, s, t);
+    P += amp * normalize(N);
+    N = calculatenormal(P);
+}

@@ -1,0 +1,7 @@
+/* depthcue: blends towards background with depth between mindistance and maxdistance. */
+volume depthcue(float mindistance = 0; float maxdistance = 1; color background = 0;)
+{
+    float d = clamp((depth(P) - mindistance) / (maxdistance - mindistance), 0, 1);
+    Ci = mix(Ci, background, d);
+    Oi = mix(Oi, color(1, 1, 1), d);
+}

@@ -1,0 +1,315 @@
+// The shading VM against scalar references: operators, control flow under masks,
+// functions, uniformity, derivatives, spaces and colour spaces, the library.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/shading/noise.h"
+#include "tests/sl/sl_test_util.h"
+
+namespace reyes::test {
+namespace {
+
+TEST(SlVm, CiFromSt) {
+  SlRun r("surface st() { Ci = color(s, t, 0); Oi = 1; }");
+  r.execute();
+  for (int k = 0; k < r.grid().n(); ++k) {
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 0), r.get("s", k));
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 1), r.get("t", k));
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 2), 0.0f);
+  }
+}
+
+TEST(SlVm, ArithmeticAndPrecedence) {
+  SlRun r(R"(surface a() {
+    float x = 2 + 3 * 4;            /* 14 */
+    vector a = (1, 2, 3), b = (4, 5, 6);
+    float d = a . b * 2;            /* '.' binds tighter: 64 */
+    vector c = a ^ b;               /* (-3, 6, -3) */
+    float q = 1 / 0;                /* 0, not Inf */
+    Ci = color(x, d, q);
+    Oi = color(xcomp(c), ycomp(c), zcomp(c));
+  })");
+  r.execute();
+  EXPECT_FLOAT_EQ(r.get("Ci", 0, 0), 14.0f);
+  EXPECT_FLOAT_EQ(r.get("Ci", 0, 1), 64.0f);
+  EXPECT_FLOAT_EQ(r.get("Ci", 0, 2), 0.0f);
+  EXPECT_FLOAT_EQ(r.get("Oi", 0, 0), -3.0f);
+  EXPECT_FLOAT_EQ(r.get("Oi", 0, 1), 6.0f);
+  EXPECT_FLOAT_EQ(r.get("Oi", 0, 2), -3.0f);
+}
+
+TEST(SlVm, VaryingIfInsideVaryingWhileWithBreakLevels) {
+  // Each point counts up to a limit that depends on s; points with s > 0.5 leave both
+  // loops early with "break 2".
+  SlRun r(R"(surface loops() {
+    float count = 0, outer = 0;
+    while (outer < 3) {
+      float i = 0;
+      while (i < 10) {
+        if (i >= s * 4) break;
+        if (s > 0.5 && i >= 1) break 2;
+        count += 1;
+        i += 1;
+      }
+      outer += 1;
+    }
+    Ci = color(count, outer, 0);
+  })");
+  r.execute();
+  for (int k = 0; k < r.grid().n(); ++k) {
+    const float s = r.get("s", k);
+    float count = 0, outer = 0;
+    bool done = false;
+    while (outer < 3 && !done) {
+      for (float i = 0; i < 10; i += 1) {
+        if (i >= s * 4) break;
+        if (s > 0.5f && i >= 1) {
+          done = true;
+          break;
+        }
+        count += 1;
+      }
+      if (!done) outer += 1;
+    }
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 0), count) << "s=" << s;
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 1), outer) << "s=" << s;
+  }
+}
+
+TEST(SlVm, ContinueSkipsRestOfIteration) {
+  SlRun r(R"(surface c() {
+    float sum = 0, i;
+    for (i = 0; i < 6; i += 1) {
+      if (mod(i, 2) == 0 && s > 0.3) continue;
+      sum += i;
+    }
+    Ci = sum;
+  })");
+  r.execute();
+  for (int k = 0; k < r.grid().n(); ++k) {
+    float want = r.get("s", k) > 0.3f ? 1 + 3 + 5 : 15;
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 0), want);
+  }
+}
+
+TEST(SlVm, FunctionsOutputParametersAndEarlyReturn) {
+  SlRun r(R"(
+    float f(float x; output float twice) {
+      twice = 2 * x;
+      if (x > 0.5) return 1;
+      return -1;
+    }
+    surface fn() {
+      float t2 = 0;
+      float r = f(s, t2);
+      Ci = color(r, t2, 0);
+    })");
+  r.execute();
+  for (int k = 0; k < r.grid().n(); ++k) {
+    const float s = r.get("s", k);
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 0), s > 0.5f ? 1.0f : -1.0f);
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 1), 2 * s);
+  }
+}
+
+TEST(SlVm, NestedFunctionSeesEnclosingVariables) {
+  SlRun r(R"(surface nest(float k = 3) {
+    float base = 10;
+    float add(float x) { extern float base; return base + x; }
+    Ci = add(k);
+  })");
+  r.execute();
+  EXPECT_FLOAT_EQ(r.get("Ci", 0, 0), 13.0f);
+}
+
+TEST(SlVm, UniformExpressionsStayUniform) {
+  SlRun r(R"(surface u(float Kd = 0.5) {
+    float a = Kd * 2;          /* uniform */
+    float b = a + s;           /* varying */
+    Ci = color(a, b, 0);
+  })");
+  ASSERT_TRUE(r.ok());
+  bool a_uniform = false, b_varying = false;
+  for (const auto& reg : r.program().regs) {
+    if (reg.name == "a") a_uniform = !reg.varying;
+    if (reg.name == "b") b_varying = reg.varying;
+  }
+  EXPECT_TRUE(a_uniform);
+  EXPECT_TRUE(b_varying);
+  r.execute();
+  EXPECT_FLOAT_EQ(r.get("Ci", 5, 1), 1.0f + r.get("s", 5));
+}
+
+TEST(SlVm, AssignmentUnderVaryingIfMakesVariableVarying) {
+  SlRun r(R"(surface v() {
+    float a = 1;
+    if (s > 0.5) a = 2;
+    Ci = a;
+  })");
+  r.execute();
+  for (int k = 0; k < r.grid().n(); ++k)
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 0), r.get("s", k) > 0.5f ? 2.0f : 1.0f);
+}
+
+TEST(SlVm, TernaryAndLogic) {
+  SlRun r(R"(surface t() {
+    Ci = (s > 0.2 && t < 0.7) || s == 1 ? color(1, 0, 0) : color(0, 1, 0);
+  })");
+  r.execute();
+  for (int k = 0; k < r.grid().n(); ++k) {
+    const float s = r.get("s", k), t = r.get("t", k);
+    const bool c = (s > 0.2f && t < 0.7f) || s == 1.0f;
+    EXPECT_FLOAT_EQ(r.get("Ci", k, 0), c ? 1.0f : 0.0f);
+  }
+}
+
+TEST(SlVm, DerivativesOfGridValues) {
+  SlRun r(R"(surface d() {
+    float a = Du(s * 3);   /* s = u: 3 */
+    float b = Dv(t * t);   /* 2t, central inside, one-sided at the borders */
+    float c = Du(1);       /* uniform: 0 */
+    Ci = color(a, b, c);
+  })", SlGrid{4, 4});
+  r.execute();
+  const int w = 5;
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 5; ++i) {
+      const int k = j * w + i;
+      EXPECT_NEAR(r.get("Ci", k, 0), 3.0f, 1e-5);
+      const float dv = 0.25f;
+      auto f = [&](int jj) { return (jj * dv) * (jj * dv); };
+      float want = j == 0 ? (f(1) - f(0)) / dv : j == 4 ? (f(4) - f(3)) / dv : (f(j + 1) - f(j - 1)) / (2 * dv);
+      EXPECT_NEAR(r.get("Ci", k, 1), want, 1e-5);
+      EXPECT_FLOAT_EQ(r.get("Ci", k, 2), 0.0f);
+    }
+}
+
+TEST(SlVm, CalculatenormalOfPlane) {
+  SlRun r("surface n() { N = calculatenormal(P); Ci = color(normalize(N)); }", SlGrid{3, 3});
+  r.execute();
+  // P = (u, v, 1): dP/du x dP/dv = +z.
+  for (int k = 0; k < 16; ++k) EXPECT_NEAR(r.get("Ci", k, 2), 1.0f, 1e-6);
+}
+
+TEST(SlVm, LibraryEdgeCases) {
+  SlRun r(R"(surface e() {
+    float a = sqrt(-1);            /* 0 */
+    float b = mod(-1, 3);          /* 2 */
+    float c = smoothstep(0, 1, 0.5);
+    float d = clamp(5, 0, 1);
+    vector z = normalize(vector(0));   /* zero stays zero */
+    float f = length(z);
+    float g = step(0.5, 0.25);     /* 0 */
+    float h = mix(2, 4, 0.25);     /* 2.5 */
+    Ci = color(a, b, c);
+    Oi = color(d, f, g + h);
+  })");
+  r.execute();
+  EXPECT_FLOAT_EQ(r.get("Ci", 0, 0), 0.0f);
+  EXPECT_FLOAT_EQ(r.get("Ci", 0, 1), 2.0f);
+  EXPECT_FLOAT_EQ(r.get("Ci", 0, 2), 0.5f);
+  EXPECT_FLOAT_EQ(r.get("Oi", 0, 0), 1.0f);
+  EXPECT_FLOAT_EQ(r.get("Oi", 0, 1), 0.0f);
+  EXPECT_FLOAT_EQ(r.get("Oi", 0, 2), 2.5f);
+}
+
+TEST(SlVm, NoiseMatchesKernel) {
+  SlRun r("surface nz() { Ci = noise(P * 4.3); Oi = color noise(P * 2); }", SlGrid{7, 7});
+  r.execute();
+  for (int k = 0; k < 64; k += 5) {
+    float p[3] = {r.get("P", k, 0) * 4.3f, r.get("P", k, 1) * 4.3f, r.get("P", k, 2) * 4.3f};
+    EXPECT_NEAR(r.get("Ci", k, 0), shadeops::noise_at(3, p, 0), 1e-6);
+    float q[3] = {r.get("P", k, 0) * 2, r.get("P", k, 1) * 2, r.get("P", k, 2) * 2};
+    EXPECT_NEAR(r.get("Oi", k, 2), shadeops::noise_at(3, q, 2), 1e-6);
+  }
+}
+
+TEST(SlVm, ColourSpaceRoundTrip) {
+  SlRun r(R"(surface cs() {
+    color c = color(0.2 + s * 0.5, 0.7, 0.1 + t * 0.3);
+    color h = ctransform("hsv", c);
+    color back = color "hsv" (comp(h, 0), comp(h, 1), comp(h, 2));
+    color x = ctransform("rgb", "xyz", c);
+    color back2 = ctransform("xyz", "rgb", x);
+    Ci = back - c;
+    Oi = back2 - c;
+  })");
+  r.execute();
+  for (int k = 0; k < r.grid().n(); ++k)
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(r.get("Ci", k, c), 0.0f, 1e-5);
+      EXPECT_NEAR(r.get("Oi", k, c), 0.0f, 1e-5);
+    }
+}
+
+TEST(SlVm, SpacesRoundTrip) {
+  SlRun r(R"(surface sp() {
+    point w = transform("world", P);
+    point back = transform("world", "current", w);
+    vector v = vtransform("world", vector(1, 2, 3));
+    point q = point "world" (1, 2, 3);
+    Ci = back - P;
+    Oi = color(v);
+    Cs = color(q);
+  })");
+  SpaceSet spaces;
+  spaces.camera_from_world = Mat4(1.0);
+  spaces.camera_from_world[3] = DVec4(0, 0, 5, 1);  // world origin 5 units ahead
+  spaces.camera_from_world[0][0] = 2.0;            // and scaled in x
+  r.env().spaces = &spaces;
+  r.execute();
+  for (int k = 0; k < r.grid().n(); ++k)
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(r.get("Ci", k, c), 0.0f, 1e-6);
+  EXPECT_NEAR(r.get("Oi", 0, 0), 0.5f, 1e-6);  // vectors ignore the translation
+  EXPECT_NEAR(r.get("Cs", 0, 0), 2.0f, 1e-6);
+  EXPECT_NEAR(r.get("Cs", 0, 2), 8.0f, 1e-6);
+}
+
+TEST(SlVm, ArraysAndSplines) {
+  SlRun r(R"(surface ar() {
+    float k[4] = {0, 1, 2, 3};
+    float i, sum = 0;
+    for (i = 0; i < 4; i += 1) sum += k[i];
+    k[2] = 10;
+    Ci = color(sum, k[2], spline("linear", 0.5, 0, 1, 2, 3));
+  })");
+  r.execute();
+  EXPECT_FLOAT_EQ(r.get("Ci", 0, 0), 6.0f);
+  EXPECT_FLOAT_EQ(r.get("Ci", 0, 1), 10.0f);
+  EXPECT_NEAR(r.get("Ci", 0, 2), 1.5f, 1e-6);
+}
+
+TEST(SlVm, RunawayLoopStopsAtLimit) {
+  SlRun r("surface inf() { float i = 0; while (1 > 0) { i += 1; } Ci = i; }");
+  r.env().loop_limit = 1000;
+  try {
+    r.execute();
+    FAIL() << "expected a shader error";
+  } catch (const ShaderError& e) {
+    EXPECT_NE(std::string(e.what()).find("test.sl:1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("shaderloop"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SlVm, RandomIsDeterministicPerPointAndSeed) {
+  const char* src = "surface rnd() { Ci = random(); }";
+  SlRun a(src), b(src), c(src);
+  a.env().seed = b.env().seed = 7;
+  c.env().seed = 8;
+  a.execute();
+  b.execute();
+  c.execute();
+  int differ = 0;
+  for (int k = 0; k < a.grid().n(); ++k) {
+    EXPECT_EQ(a.get("Ci", k), b.get("Ci", k));
+    differ += a.get("Ci", k) != c.get("Ci", k);
+    EXPECT_GE(a.get("Ci", k), 0.0f);
+    EXPECT_LT(a.get("Ci", k), 1.0f);
+  }
+  EXPECT_GT(differ, a.grid().n() / 2);
+  EXPECT_NE(a.get("Ci", 0), a.get("Ci", 1));
+}
+
+}  // namespace
+}  // namespace reyes::test
