@@ -8,6 +8,7 @@
 
 #include "cli/farm_commands.h"
 #include "cli/render_command.h"
+#include "cli/shader_command.h"
 #include "coordinator/analysis_child.h"
 
 int main(int argc, char** argv) {
@@ -99,6 +100,16 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   compare->add_flag("--json", cmp_json, "machine-readable output");
 
+  auto* shader = app.add_subcommand("shader", "shading-language tools");
+  auto* check = shader->add_subcommand("check", "compile a .sl file: its errors, or its type and parameters");
+  std::string sl_file;
+  std::vector<std::string> sl_includes;
+  bool sl_json = false;
+  check->add_option("file", sl_file, "shader source (.sl)")->required();
+  check->add_option("-I,--include", sl_includes, "folder for #include (after the file's own)");
+  check->add_flag("--json", sl_json, "machine-readable output");
+  shader->require_subcommand(1);
+
   CLI11_PARSE(app, argc, argv);
   try {
     transport.token = reyes::client_token(token_file);
@@ -141,6 +152,7 @@ int main(int argc, char** argv) {
   }
   if (compare->parsed())
     return reyes::run_compare_command(cmp_image, cmp_ref, cmp_epsilon, cmp_json);
+  if (check->parsed()) return reyes::run_shader_check(sl_file, sl_includes, sl_json);
   if (watch->parsed()) return reyes::run_watch(endpoint, job, true);
   if (status->parsed()) return reyes::run_status(endpoint, job, json);
   if (cancel->parsed()) return reyes::run_cancel(endpoint, job);

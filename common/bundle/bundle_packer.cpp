@@ -9,6 +9,8 @@
 #include "common/rib/scene_folder.h"
 #include "common/rib/parser.h"
 #include "common/rib/tokenizer.h"
+#include "common/shading/shader_library.h"
+#include "common/sl/preprocess.h"
 
 namespace reyes {
 
@@ -22,13 +24,35 @@ struct Reference {
   SourceLoc loc;
 };
 
+// A shader request and the shader search path in force where it was made.
+struct ShaderRef {
+  std::string name;
+  std::vector<std::string> path;
+  std::filesystem::path folder;  // of the RIB file that makes the request
+};
+
+bool is_shader_request(const std::string& r) {
+  return r == "Surface" || r == "Displacement" || r == "LightSource" || r == "Atmosphere" ||
+         r == "Interior" || r == "Exterior" || r == "Imager" || r == "AreaLightSource";
+}
+
 // Records the files a RIB file names, and the inline archives it defines, without building a
 // scene.
 class ReferenceCollector : public RibTarget {
  public:
   std::vector<Reference> refs;
   std::set<std::string> inline_archives;
+  std::vector<ShaderRef>* shaders = nullptr;
+  std::vector<std::string>* shader_path = nullptr;  // carried from file to file
+  std::filesystem::path folder;
   void request(const RibRequest& r) override {
+    if (is_shader_request(r.name) && !r.args.empty() && r.args[0].is_string())
+      shaders->push_back({r.args[0].string, *shader_path, folder});
+    if (r.name == "Option" && r.args.size() >= 3 && r.args[0].is_string() &&
+        r.args[0].string == "searchpath")
+      for (size_t k = 1; k + 1 < r.args.size(); k += 2)
+        if (r.args[k].is_string() && r.args[k].string == "shader" && !r.args[k + 1].as_strings().empty())
+          *shader_path = expand_shader_path(r.args[k + 1].as_strings()[0], *shader_path, folder);
     if (r.name == "ReadArchive" && !r.args.empty() && r.args[0].is_string())
       refs.push_back({r.args[0].string, r.loc});
     if (r.name == "ArchiveBegin" && !r.args.empty() && r.args[0].is_string())
@@ -50,8 +74,12 @@ struct Pending {
 // folder that leads out of it through a symbolic link fails the packing with the scene
 // builder's message (the bundle cannot show the link, so the farm could not say it).
 bool follow_references(const std::filesystem::path& root, const Pending& file,
-                       const std::string& text, std::vector<Pending>& todo, std::string* error) {
+                       const std::string& text, std::vector<Pending>& todo, std::string* error,
+                       std::vector<ShaderRef>& shaders, std::vector<std::string>& shader_path) {
   ReferenceCollector c;
+  c.shaders = &shaders;
+  c.shader_path = &shader_path;
+  c.folder = file.path.parent_path();
   parse_rib(text, file.shown, c);
   for (const Reference& r : c.refs) {
     if (c.inline_archives.count(r.name) || std::filesystem::path(r.name).is_absolute())
@@ -69,6 +97,38 @@ bool follow_references(const std::filesystem::path& root, const Pending& file,
   return true;
 }
 
+// Each shader the scene names that resolves to a NAME.sl goes into the bundle preprocessed
+// (its #include files folded in, #line markers naming the originals), so a worker needs no
+// shader folder. The scene builder looks there first (shader_library.h).
+bool pack_shaders(const std::filesystem::path& root, const std::vector<ShaderRef>& shaders,
+                  PackedBundle& out, long long& total, long long max_total_bytes, std::string* error) {
+  std::set<std::string> done;
+  for (const ShaderRef& s : shaders) {
+    if (!done.insert(s.name).second) continue;
+    ShaderLibrary::Lookup found = ShaderLibrary::find(s.name, {}, shader_search_dirs(s.path, s.folder));
+    if (found.path.empty()) continue;  // a built-in, or missing: the scene builder says which
+    sl::PreprocessInput in;
+    in.path = std::filesystem::weakly_canonical(found.path).string();
+    for (const auto& d : shader_search_dirs(s.path, s.folder)) in.include_dirs.push_back(d.string());
+    sl::PreprocessResult pp = sl::preprocess(in);
+    if (!pp.ok) {
+      if (error) *error = pp.errors.empty() ? in.path + ": cannot preprocess" : pp.errors[0];
+      return false;
+    }
+    total += static_cast<long long>(pp.text.size());
+    if (total > max_total_bytes) {
+      if (error) *error = "bundle exceeds " + std::to_string(max_total_bytes) + " bytes";
+      return false;
+    }
+    BundleEntry e{std::string(kBundledShaderDir) + "/" + s.name + ".sl", sha256_hex(pp.text),
+                  static_cast<long long>(pp.text.size())};
+    if (!is_safe_bundle_path(e.path)) continue;
+    out.manifest.files.push_back(e);
+    out.blobs[e.digest] = pp.text;
+  }
+  return true;
+}
+
 }  // namespace
 
 bool pack_scene(const std::filesystem::path& scene, PackedBundle& out, std::string* error,
@@ -81,6 +141,8 @@ bool pack_scene(const std::filesystem::path& scene, PackedBundle& out, std::stri
   std::vector<Pending> todo = {{top, scene.string(), 0}};
   std::set<std::filesystem::path> seen;
   long long total = 0;
+  std::vector<ShaderRef> shaders;
+  std::vector<std::string> shader_path;
   while (!todo.empty()) {
     Pending file = todo.back();
     todo.pop_back();
@@ -109,8 +171,9 @@ bool pack_scene(const std::filesystem::path& scene, PackedBundle& out, std::stri
     } catch (const std::exception&) {
       continue;
     }
-    if (!follow_references(root, file, text, todo, error)) return false;
+    if (!follow_references(root, file, text, todo, error, shaders, shader_path)) return false;
   }
+  if (!pack_shaders(root, shaders, out, total, max_total_bytes, error)) return false;
   out.manifest.scene = top.lexically_relative(root).generic_string();
   return true;
 }

@@ -17,34 +17,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::vector<std::string> split_path(const std::string& s) {
-  std::vector<std::string> out;
-  for (size_t b = 0; b <= s.size();) {
-    size_t e = s.find(':', b);
-    if (e == std::string::npos) e = s.size();
-    if (e > b) out.push_back(s.substr(b, e - b));
-    b = e + 1;
-  }
-  return out;
-}
-
-std::string shipped_shaders() {
-#ifdef REYES_SHADER_DIR
-  return REYES_SHADER_DIR;
-#else
-  return "shaders";
-#endif
-}
-
 // Library calls whose results are defaults until the texture layer and ray tracing land.
 void warn_placeholders(Diagnostics& diag, const sl::Program& p, const SourceLoc& loc) {
-  static constexpr const char* kNames[] = {"texture", "environment", "shadow", "bump", "trace"};
+  static constexpr const char* kNames[] = {"texture", "environment", "shadow", "bump", "trace", "bake"};
   for (const sl::Block& b : p.blocks)
     for (const sl::Instr& i : b.code) {
       if (i.op != sl::Op::Call) continue;
       const std::string& n = sl::builtins()[i.impl].name;
       if (std::find(std::begin(kNames), std::end(kNames), n) == std::end(kNames)) continue;
-      const std::string what = n == "trace" ? "there is no ray tracing yet; it returns 0"
+      const std::string what = n == "trace"  ? "there is no ray tracing yet; it returns 0"
+                               : n == "bake" ? "baking is not supported; nothing is written"
                                : n == "shadow" ? "maps are not read yet; it returns 0 (no occlusion)"
                                                : "maps are not read yet; it returns 0";
       diag.warn_once("shader-placeholder/" + p.name + "/" + n,
@@ -58,13 +40,7 @@ void warn_placeholders(Diagnostics& diag, const sl::Program& p, const SourceLoc&
 void SceneBuilder::set_search_path(const ParamList& p, const RibRequest& req) {
   if (const Param* sp = p.find("shader"); sp && !sp->strs.empty()) {
     const fs::path base = st_->file_stack.empty() ? root_dir_ : st_->file_stack.back().parent_path();
-    std::vector<std::string> next;
-    for (const std::string& e : split_path(sp->strs[0])) {
-      if (e == "&") next.insert(next.end(), st_->options.shader_path.begin(), st_->options.shader_path.end());
-      else if (e == "@") next.push_back(shipped_shaders());
-      else next.push_back(fs::path(e).is_absolute() ? e : (base / e).lexically_normal().string());
-    }
-    st_->options.shader_path = std::move(next);
+    st_->options.shader_path = expand_shader_path(sp->strs[0], st_->options.shader_path, base);
   }
   for (const char* other : {"texture", "archive", "display", "procedural", "resource"})
     if (p.find(other)) {
@@ -75,9 +51,8 @@ void SceneBuilder::set_search_path(const ParamList& p, const RibRequest& req) {
 }
 
 std::vector<fs::path> SceneBuilder::shader_dirs() const {
-  std::vector<fs::path> dirs(st_->options.shader_path.begin(), st_->options.shader_path.end());
-  dirs.push_back(st_->file_stack.empty() ? root_dir_ : st_->file_stack.back().parent_path());
-  return dirs;
+  return shader_search_dirs(st_->options.shader_path,
+                            st_->file_stack.empty() ? root_dir_ : st_->file_stack.back().parent_path());
 }
 
 std::shared_ptr<const ShaderInstance> SceneBuilder::find_shader(const std::string& name, int kind,

@@ -24,6 +24,14 @@ void op_texture(ShaderRun& r, const sl::Instr& i) { no_maps(r, i, "texture"); }
 void op_environment(ShaderRun& r, const sl::Instr& i) { no_maps(r, i, "environment"); }
 void op_shadow(ShaderRun& r, const sl::Instr& i) { no_maps(r, i, "shadow"); }
 void op_bump(ShaderRun& r, const sl::Instr& i) { no_maps(r, i, "bump"); }
+// bake(file, s, t, value) (a PRMan extension): nothing is written; returns the value.
+void op_bake(ShaderRun& r, const sl::Instr& i) {
+  if (r.env().warn_once)
+    r.env().warn_once(r.where(i.at) + ": bake(\"" + r.str(i.args[0]) + "\") is not supported; nothing is written");
+  const int v = i.args[3];
+  for (int c = 0; c < r.comps(i.dst); ++c)
+    for (int k = 0; k < r.lanes(i.dst); ++k) r.reg(i.dst, c)[k] = r.reg(v, c)[r.varying(v) ? k : 0];
+}
 void op_textureinfo(ShaderRun& r, const sl::Instr& i) {
   std::fill_n(r.reg(i.dst), r.lanes(i.dst), 0.0f);
 }
@@ -39,6 +47,7 @@ void register_texture(Registry& r) {
   r.add("cshadow", op_shadow);
   r.add("bump", op_bump);
   r.add("textureinfo", op_textureinfo);
+  r.add("bake", op_bake);
 }
 
 }  // namespace reyes::shadeops

@@ -26,6 +26,28 @@ bool is_file(const fs::path& p) {
 
 }  // namespace
 
+std::vector<std::string> expand_shader_path(const std::string& spec, const std::vector<std::string>& previous,
+                                            const fs::path& base) {
+  std::vector<std::string> out;
+  for (size_t b = 0; b <= spec.size();) {
+    size_t e = spec.find(':', b);
+    if (e == std::string::npos) e = spec.size();
+    const std::string entry = spec.substr(b, e - b);
+    b = e + 1;
+    if (entry.empty()) continue;
+    if (entry == "&") out.insert(out.end(), previous.begin(), previous.end());
+    else if (entry == "@") out.push_back(REYES_SHADER_DIR);
+    else out.push_back(fs::path(entry).is_absolute() ? entry : (base / entry).lexically_normal().string());
+  }
+  return out;
+}
+
+std::vector<fs::path> shader_search_dirs(const std::vector<std::string>& path, const fs::path& rib_folder) {
+  std::vector<fs::path> dirs(path.begin(), path.end());
+  dirs.push_back(rib_folder);
+  return dirs;
+}
+
 ShaderLibrary::Lookup ShaderLibrary::find(const std::string& name, const fs::path& scene_root,
                                           const std::vector<fs::path>& dirs) {
   if (name.empty() || name.find('/') != std::string::npos || name.find('\\') != std::string::npos ||

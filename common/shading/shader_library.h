@@ -19,6 +19,15 @@ namespace reyes {
 // folder). Preprocessed text needs no include files on the worker.
 inline constexpr const char* kBundledShaderDir = ".reyes-shaders";
 
+// Option "searchpath" "shader" text ("a:b:&:@") as absolute folders: "&" is `previous`,
+// "@" the shipped shaders folder, relative entries are taken from `base` (the folder of the
+// RIB file that sets the option). The scene builder and the bundle packer share this.
+std::vector<std::string> expand_shader_path(const std::string& spec, const std::vector<std::string>& previous,
+                                            const std::filesystem::path& base);
+// The folders a shader request searches: the search path, then the requesting file's folder.
+std::vector<std::filesystem::path> shader_search_dirs(const std::vector<std::string>& path,
+                                                      const std::filesystem::path& rib_folder);
+
 class ShaderLibrary {
  public:
   struct Lookup {

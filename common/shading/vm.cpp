@@ -61,9 +61,13 @@ int ShaderRun::find_param(const std::string& name) const {
 
 std::string ShaderRun::where(const sl::SrcLoc& at) const { return prog_->where(at); }
 
-void ShaderRun::run() {
+void ShaderRun::run_defaults() {
   for (size_t i = 0; i < prog_->params.size(); ++i)
     if (!param_set_[i] && prog_->params[i].init_block >= 0) exec_block(prog_->params[i].init_block);
+}
+
+void ShaderRun::run() {
+  run_defaults();
   exec_block(prog_->body);
 }
 

@@ -48,6 +48,7 @@ class ShaderRun {
 
   // Runs the defaults of unset parameters, then the body.
   void run();
+  void run_defaults();
 
   // Mask state for shadeops: the current running state.
   const uint8_t* mask() const { return masks_.back().on.data(); }

@@ -57,7 +57,7 @@ constexpr const char* kTable[] = {
     "p bump(s ...) bump varying", "f textureinfo(s,s,&f) textureinfo",
     "f textureinfo(s,s,&c) textureinfo", "f textureinfo(s,s,&p) textureinfo",
     "f textureinfo(s,s,&m) textureinfo", "f textureinfo(s,s,&s) textureinfo",
-    "f textureinfo(s,s,&f[]) textureinfo",
+    "f textureinfo(s,s,&f[]) textureinfo", "T bake(s,f,f,T) bake",
     // message passing and state (15.8-15.9)
     "f atmosphere(s,&T) message varying", "f displacement(s,&T) message varying",
     "f lightsource(s,&T) message varying", "f surface(s,&T) message varying",

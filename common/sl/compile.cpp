@@ -1,5 +1,7 @@
 #include "common/sl/compile.h"
 
+#include <filesystem>
+
 #include "common/sl/check.h"
 #include "common/sl/lexer.h"
 #include "common/sl/lower.h"
@@ -40,11 +42,14 @@ CompileResult finish(const std::string& text, const std::string& name, CompileLo
 
 CompileResult compile_file(const std::string& path, const std::vector<std::string>& include_dirs) {
   PreprocessInput in;
-  in.path = path;
+  std::error_code ec;
+  // The preprocessor names files by canonical path; so do the messages of the later stages.
+  const std::filesystem::path canon = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
+  in.path = ec ? path : canon.string();
   in.include_dirs = include_dirs;
   PreprocessResult pp = preprocess(in);
   CompileLog log;
-  log.file_index(path);
+  log.file_index(in.path);
   if (!pp.ok) {
     CompileResult out;
     for (const std::string& e : pp.errors) out.messages.push_back({true, e});
@@ -52,7 +57,7 @@ CompileResult compile_file(const std::string& path, const std::vector<std::strin
     return out;
   }
   for (const std::string& w : pp.warnings) log.plain_warning(w);
-  CompileResult out = finish(pp.text, path, log);
+  CompileResult out = finish(pp.text, in.path, log);
   out.files = pp.included_files;
   return out;
 }
