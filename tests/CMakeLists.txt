@@ -19,6 +19,7 @@ set(REYES_UNIT_TESTS
   image_compare_test
   fuzz_regressions_test
   sl_vm_test
+  sl_image_test
   sl_compiler_test
   sl_standard_shaders_test
   sl_preprocess_test

@@ -56,7 +56,9 @@ CompileResult compile_file(const std::string& path, const std::vector<std::strin
     out.files = pp.included_files;
     return out;
   }
-  for (const std::string& w : pp.warnings) log.plain_warning(w);
+  for (const std::string& w : pp.warnings)
+    if (w.find("End of input with no newline") == std::string::npos)  // harmless, and common
+      log.plain_warning(w);
   CompileResult out = finish(pp.text, in.path, log);
   out.files = pp.included_files;
   return out;
