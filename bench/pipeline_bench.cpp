@@ -43,7 +43,7 @@ void BM_Shade(benchmark::State& state, const char* surface) {
   Grid g;
   dice(piece, 16, 16, g);
   for (auto _ : state) {
-    shade_grid(*scene, *scene->primitives[0].attrs, g);
+    shade_grid(*scene, piece, 1u, g);
     benchmark::DoNotOptimize(g.Ci.data());
   }
   state.SetItemsProcessed(state.iterations() * 16 * 16);
@@ -59,7 +59,7 @@ void BM_Sample(benchmark::State& state) {
   Grid g;
   Piece piece{&scene->primitives[0], ParamRange{0.2, 0.3, 0.45, 0.55}, 0};
   dice(piece, 16, 16, g);
-  shade_grid(*scene, *scene->primitives[0].attrs, g);
+  shade_grid(*scene, piece, 1u, g);
   project_grid(scene->camera, g);
   // Centre the region on the grid.
   float cx = 0, cy = 0;
@@ -95,7 +95,7 @@ void BM_DiceShadeSample(benchmark::State& state) {
   SampleBuffer::InsertOptions io;
   for (auto _ : state) {
     dice(piece, 16, 16, g);
-    shade_grid(*scene, *scene->primitives[0].attrs, g);
+    shade_grid(*scene, piece, 1u, g);
     project_grid(scene->camera, g);
     sb.insert(g, io);
   }

@@ -140,5 +140,107 @@ WorldEnd
   EXPECT_GT(a, 500.0);  // the sphere is there
 }
 
+// Where nothing covers a pixel an imager paints the background; covered pixels keep theirs.
+TEST(SlImage, ImagerRunsOnFinalPixels) {
+  ShaderScene sc;
+  sc.write("bg.sl", "imager bg(color bgcolor = color(0, 0, 1)) { Ci += (1 - alpha) * bgcolor; alpha = 1; }\n");
+  const int W = 16;
+  std::vector<float> px = sc.render(R"(
+Format 16 16 1
+Projection "orthographic"
+ScreenWindow -1 1 -1 1
+PixelSamples 2 2
+PixelFilter "box" 1 1
+Imager "bg"
+Translate 0 0 1
+WorldBegin
+Color [1 0 0]
+Surface "constant"
+Patch "bilinear" "P" [-1 1 0  0 1 0  -1 -1 0  0 -1 0]
+WorldEnd
+)");
+  ASSERT_EQ(px.size(), size_t(W * W * 4));
+  for (int y = 1; y + 1 < W; ++y) {  // the border rows also see the filter's apron beyond the image
+    const float* left = &px[(y * W + 2) * 4];
+    const float* right = &px[(y * W + 13) * 4];
+    EXPECT_NEAR(left[0], 1.0f, 1e-6);
+    EXPECT_NEAR(left[2], 0.0f, 1e-6);
+    EXPECT_NEAR(right[0], 0.0f, 1e-6);
+    EXPECT_NEAR(right[2], 1.0f, 1e-6);
+    EXPECT_NEAR(right[3], 1.0f, 1e-6);
+  }
+}
+
+// depthcue.sl (shipped): a white surface halfway between near and far clipping is half
+// dimmed towards a black background.
+TEST(SlImage, AtmosphereDepthcue) {
+  ShaderScene sc;
+  std::vector<float> px = sc.render(std::string("Option \"searchpath\" \"shader\" \"@\"\n") + R"(
+Format 8 8 1
+Projection "perspective" "fov" 30
+Clipping 1 10
+WorldBegin
+Atmosphere "depthcue" "mindistance" 0 "maxdistance" 1
+Surface "constant"
+Patch "bilinear" "P" [-5 5 5.5  5 5 5.5  -5 -5 5.5  5 -5 5.5]
+WorldEnd
+)");
+  ASSERT_FALSE(px.empty());
+  EXPECT_NEAR(px[(4 * 8 + 4) * 4], 0.5f, 1e-4);
+}
+
+// Message passing and categories: each light says its own weight through an output
+// parameter that the surface reads with lightsource(); illuminance("key") sees only the
+// light in that category.
+TEST(SlImage, LightsourceMessagesAndCategories) {
+  ShaderScene sc;
+  sc.write("tagged.sl", "light tagged(float weight = 0.25; string __category = \"\") {\n"
+                        "  solar(vector(0, 0, 1), 0) { Cl = 1; } }\n");
+  sc.write("count.sl", "surface count(string cat = \"\") { float w = 0; Ci = 0; Oi = 1;\n"
+                       "  illuminance(cat, P) { if (lightsource(\"weight\", w) == 1) Ci += w; } }\n");
+  auto scene = [](const char* cat) {
+    return std::string(R"(
+Format 4 4 1
+PixelFilter "box" 1 1
+Projection "orthographic"
+ScreenWindow -1 1 -1 1
+Translate 0 0 1
+WorldBegin
+LightSource "tagged" 1 "weight" 0.25
+LightSource "tagged" 2 "weight" 0.5 "__category" "key"
+Surface "count" "cat" ")") + cat + R"("
+Patch "bilinear" "P" [-1 1 0  1 1 0  -1 -1 0  1 -1 0]
+WorldEnd
+)";
+  };
+  const size_t mid = (1 * 4 + 1) * 4;
+  EXPECT_NEAR(sc.render(scene(""))[mid], 0.75f, 1e-5);
+  EXPECT_NEAR(sc.render(scene("key"))[mid], 0.5f, 1e-5);
+  EXPECT_NEAR(sc.render(scene("-key"))[mid], 0.25f, 1e-5);
+}
+
+// A varying primitive variable feeds a parameter the compiler thought uniform: the shader
+// sees it per point (a variant of the program with that parameter varying).
+TEST(SlImage, VaryingPrimvarFeedsUniformParameter) {
+  ShaderScene sc;
+  sc.write("pv.sl", "surface pv(float k = 0.5) { Oi = 1; Ci = k; }\n");
+  const int W = 16;
+  std::vector<float> px = sc.render(R"(
+Format 16 16 1
+Projection "orthographic"
+ScreenWindow -1 1 -1 1
+PixelSamples 1 1
+PixelFilter "box" 1 1
+Hider "hidden" "jitter" [0]
+Translate 0 0 1
+WorldBegin
+Surface "pv"
+Patch "bilinear" "P" [-1 1 0  1 1 0  -1 -1 0  1 -1 0] "varying float k" [0 1 0 1]
+WorldEnd
+)");
+  ASSERT_EQ(px.size(), size_t(W * W * 4));
+  for (int x = 0; x < W; ++x) EXPECT_NEAR(px[(5 * W + x) * 4], (x + 0.5f) / W, 1e-4) << x;
+}
+
 }  // namespace
 }  // namespace reyes

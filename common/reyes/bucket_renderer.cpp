@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/reyes/dice.h"
+#include "common/shading/vm_shaders.h"
 #include "common/reyes/pixel_filter.h"
 #include "common/reyes/resolve.h"
 #include "common/reyes/sample_buffer.h"
@@ -166,7 +167,17 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
   st.micropolygons_sampled += samples.stats().micropolygons;
   st.sample_hits += samples.stats().sample_hits;
   st.fragments_culled += samples.stats().fragments_culled;
-  return resolve_tile(samples, bucket, opt.filter);
+  Tile tile = resolve_tile(samples, bucket, opt.filter);
+  if (scene.imager) {
+    ShadeContext ictx;
+    ictx.camera = &cam;
+    ictx.spaces = &scene.spaces;
+    ictx.perspective = cam.perspective();
+    ictx.seed = setup.seed();
+    ictx.loop_limit = opt.limits.shader_loop;
+    run_imager(*scene.imager, tile, ictx);
+  }
+  return tile;
 }
 
 }  // namespace reyes

@@ -39,8 +39,14 @@ void shade_grid(const Scene& scene, const Piece& piece, uint32_t frame_seed, Gri
   ctx.flip_normals = prim.shape->flip_normal;
   ctx.seed = piece_seed(scene, piece, frame_seed);
   ctx.loop_limit = scene.options.limits.shader_loop;
-  if (attrs.displacement) run_displacement(*attrs.displacement, g, ctx);
+  if (attrs.displacement) {
+    std::vector<Vec3> undisplaced;
+    if (!attrs.true_displacement) undisplaced = g.P;
+    run_displacement(*attrs.displacement, g, ctx);
+    if (!attrs.true_displacement) g.P = std::move(undisplaced);  // bump only: the normals stay
+  }
   attrs.surface->shade(g, ctx);
+  if (attrs.atmosphere) run_atmosphere(*attrs.atmosphere, g, ctx);
   // A shader result that is not finite (NaN or Inf inputs) must not poison the filter.
   for (size_t i = 0; i < g.Ci.size(); ++i) {
     if (!is_finite(g.Ci[i])) g.Ci[i] = Color(0.0f);

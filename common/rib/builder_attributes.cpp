@@ -111,6 +111,13 @@ void SceneBuilder::Attribute(const RibRequest& req) {
       m = it->second;
     }
     st_->mut_attrs().displacement_bound = std::abs(r) * max_scale(m);
+  } else if (name == "bound" && p.find("displacement")) {
+    // The old form of the displacement bound: a radius in the current (object) space.
+    st_->mut_attrs().displacement_bound =
+        std::abs(p.get_float("displacement", 0.0f)) * max_scale(st_->top().ctm);
+  } else if (name == "displacement") {
+    // "truedisplacement" 0: the shader's new N is kept but P is not moved (bump only).
+    st_->mut_attrs().true_displacement = p.get_int("truedisplacement", 1) != 0;
   } else if (name == "identifier") {
     st_->mut_attrs().identifier = p.get_string("name", "");
   } else {

@@ -35,6 +35,15 @@ void warn_placeholders(Diagnostics& diag, const sl::Program& p, const SourceLoc&
     }
 }
 
+std::string searched(const std::vector<fs::path>& dirs) {
+  std::string out;
+  for (const fs::path& d : dirs) {
+    if (!out.empty()) out += ':';
+    out += d.string();
+  }
+  return out;
+}
+
 }  // namespace
 
 void SceneBuilder::set_search_path(const ParamList& p, const RibRequest& req) {
@@ -85,8 +94,7 @@ void SceneBuilder::Surface(const RibRequest& req) {
   else
     shader = make_standard_surface(name, p);
   if (!shader) {
-    std::string dirs;
-    for (const fs::path& d : shader_dirs()) dirs += (dirs.empty() ? "" : ":") + d.string();
+    const std::string dirs = searched(shader_dirs());
     diag_.warn_once("surface/" + name,
                     req.loc.str() + ": surface shader \"" + name + "\" not found (looked for " + name +
                         ".sl in " + dirs + "; built in: constant, matte, metal, shinymetal, plastic, "
@@ -104,8 +112,7 @@ void SceneBuilder::Displacement(const RibRequest& req) {
   auto inst = find_shader(name, static_cast<int>(sl::ShaderKind::Displacement), p, req);
   auto& a = st_->mut_attrs();
   if (!inst) {
-    std::string dirs;
-    for (const fs::path& d : shader_dirs()) dirs += (dirs.empty() ? "" : ":") + d.string();
+    const std::string dirs = searched(shader_dirs());
     diag_.warn_once("displacement/" + name, req.loc.str() + ": displacement shader \"" + name +
                                                 "\" not found (looked for " + name + ".sl in " + dirs +
                                                 "); no displacement");
@@ -116,6 +123,38 @@ void SceneBuilder::Displacement(const RibRequest& req) {
   p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
   a.displacement = std::move(inst);
   a.displaces = true;
+}
+
+void SceneBuilder::Atmosphere(const RibRequest& req) {
+  std::string name = take_string(req, 0, "atmosphere shader name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  auto inst = find_shader(name, static_cast<int>(sl::ShaderKind::Volume), p, req);
+  if (!inst && !name.empty())
+    diag_.warn_once("atmosphere/" + name, req.loc.str() + ": volume shader \"" + name + "\" not found (looked for " +
+                                              name + ".sl in " + searched(shader_dirs()) + "); no atmosphere");
+  if (inst) p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  st_->mut_attrs().atmosphere = std::move(inst);
+}
+
+// Interior and Exterior volumes act on rays traced through surfaces; nothing is traced yet.
+void SceneBuilder::InteriorExterior(const RibRequest& req) {
+  std::string name = take_string(req, 0, "volume shader name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  for (const Param& prm : p.params()) p.mark_used(prm.name);
+  diag_.warn_once(req.name + "/" + name, req.loc.str() + ": " + req.name + " \"" + name +
+                                             "\" applies to traced rays, and this renderer does not "
+                                             "trace yet; not run");
+}
+
+void SceneBuilder::Imager(const RibRequest& req) {
+  std::string name = take_string(req, 0, "imager shader name");
+  ParamList p = ParamList::parse(req, 1, st_->decls);
+  auto inst = find_shader(name, static_cast<int>(sl::ShaderKind::Imager), p, req);
+  if (!inst && !name.empty() && name != "null")
+    diag_.warn_once("imager/" + name, req.loc.str() + ": imager shader \"" + name + "\" not found (looked for " +
+                                          name + ".sl in " + searched(shader_dirs()) + "); no imager");
+  if (inst) p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  st_->imager = std::move(inst);
 }
 
 void SceneBuilder::LightSource(const RibRequest& req) {
@@ -172,8 +211,7 @@ void SceneBuilder::builtin_light(LightShader& L, const ParamList& p, const RibRe
     L.beam_distribution = p.get_float("beamdistribution", 2.0f);
   } else {
     known = false;
-    std::string dirs;
-    for (const fs::path& d : shader_dirs()) dirs += (dirs.empty() ? "" : ":") + d.string();
+    const std::string dirs = searched(shader_dirs());
     diag_.warn_once("light/" + name, req.loc.str() + ": light shader \"" + name + "\" not found (looked for " +
                                          name + ".sl in " + dirs +
                                          "; built in: ambientlight, distantlight, pointlight, "

@@ -143,14 +143,14 @@ const std::map<std::string, SceneBuilder::Handler>& SceneBuilder::handlers() {
       {"DepthOfField", &SceneBuilder::DepthOfField},
       {"GeometricApproximation", &SceneBuilder::GeometricApproximation},
       {"PixelVariance", &SceneBuilder::Unsupported},
-      {"Imager", &SceneBuilder::Unsupported},
+      {"Imager", &SceneBuilder::Imager},
       {"ColorSamples", &SceneBuilder::Unsupported},
       {"RelativeDetail", &SceneBuilder::Unsupported},
       {"ClippingPlane", &SceneBuilder::Unsupported},
       {"Camera", &SceneBuilder::Unsupported},
-      {"Atmosphere", &SceneBuilder::Unsupported},
-      {"Interior", &SceneBuilder::Unsupported},
-      {"Exterior", &SceneBuilder::Unsupported},
+      {"Atmosphere", &SceneBuilder::Atmosphere},
+      {"Interior", &SceneBuilder::InteriorExterior},
+      {"Exterior", &SceneBuilder::InteriorExterior},
       {"AreaLightSource", &SceneBuilder::Unsupported},
       {"TextureCoordinates", &SceneBuilder::Unsupported},
       {"DetailRange", &SceneBuilder::Unsupported},
@@ -338,6 +338,7 @@ void SceneBuilder::emit_frame(const SourceLoc& loc) {
   scene->options.frame_number = st_->frame_number;
   scene->camera = Camera(scene->options);
   scene->lights = st_->lights;
+  scene->imager = st_->imager;
   scene->spaces.camera_from_world = st_->camera_from_world;
   scene->spaces.camera_from_named = st_->coordsys;
   scene->primitives = std::move(st_->primitives);

@@ -105,6 +105,9 @@ class SceneBuilder : public RibTarget {
   void Illuminate(const RibRequest&);
   void Surface(const RibRequest&);
   void Displacement(const RibRequest&);
+  void Atmosphere(const RibRequest&);
+  void InteriorExterior(const RibRequest&);
+  void Imager(const RibRequest&);
   void Basis(const RibRequest&);
   void MotionBegin(const RibRequest&);
   void MotionEnd(const RibRequest&);

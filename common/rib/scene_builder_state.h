@@ -34,6 +34,7 @@ struct SceneBuilder::State {
   int frame_number = 0;
 
   std::vector<LightShader> lights;
+  std::shared_ptr<const ShaderInstance> imager;
   std::map<std::string, int> light_handles;
   std::vector<ScenePrimitive> primitives;
 

@@ -26,6 +26,8 @@ struct Attributes {
   bool smooth_shading = true;  // ShadingInterpolation "smooth" (default here) or "constant"
   std::shared_ptr<const SurfaceShader> surface;
   std::shared_ptr<const ShaderInstance> displacement;  // a shading-language displacement
+  std::shared_ptr<const ShaderInstance> atmosphere;    // a volume shader (Atmosphere)
+  bool true_displacement = true;  // Attribute "displacement" "truedisplacement": else bump only
   double displacement_bound = 0.0;  // camera-space units
   // True only when a displacement shader will really run: the bound grows only then.
   bool displaces = false;

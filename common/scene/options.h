@@ -45,7 +45,7 @@ struct Limits {
   long long max_bucket_bytes = 512LL << 20;  // "bucketmemory"
   long long max_rib_bytes = 1LL << 30;       // "ribbytes"
   long long max_bucket_splits = 100000;      // "bucketsplits": splits one bucket may make
-  int shader_loop = 1000000;                 // "shaderloop": iterations of one shader loop
+  int shader_loop = 10000000;  // "shaderloop": loop iterations of one shader on one grid
 };
 
 enum class ProjectionKind { Perspective, Orthographic };

@@ -30,6 +30,7 @@ struct Scene {
   Options options;
   Camera camera;
   SpaceSet spaces;  // world and CoordinateSystem spaces, for the shading language
+  std::shared_ptr<const ShaderInstance> imager;  // Imager: runs on each tile's final pixels
   std::vector<LightShader> lights;
   std::vector<ScenePrimitive> primitives;
   std::string source;  // the RIB file the frame came from

@@ -74,6 +74,11 @@ void bind_grid_globals(ShaderRun& run, const Grid& g, bool perspective) {
   set_colour(run, "Oi", g.Os, soa);
 }
 
+void set_triple_global(ShaderRun& run, const char* name, const std::vector<Vec3>& v) {
+  std::vector<float> soa;
+  set_triples(run, name, v, soa);
+}
+
 void read_triple(const ShaderRun& run, const char* name, std::vector<Vec3>& out) {
   const int r = run.global(name);
   const size_t n = static_cast<size_t>(run.n());

@@ -238,7 +238,10 @@ void op_setcomp(ShaderRun& r, const Instr& i) {
 }
 
 void op_length(ShaderRun& r, const Instr& i) {
-  each(r, i.dst, [&](int k) { r.reg(i.dst)[k] = glm::length(load3(r, i.args[0], k)); });
+  const View3 a = view3(r, i.args[0]);
+  float* d = r.reg(i.dst);
+  const int L = r.lanes(i.dst);
+  for (int k = 0; k < L; ++k) d[k] = glm::length(a[k]);
 }
 void op_normalize(ShaderRun& r, const Instr& i) {
   const int L = r.lanes(i.dst);
@@ -283,18 +286,21 @@ void op_rotate(ShaderRun& r, const Instr& i) {
 }
 // faceforward(N, I [, Nref = Ng]): N turned to face against I.
 void faceforward_impl(ShaderRun& r, const Instr& i, int nref) {
-  each(r, i.dst, [&](int k) {
-    Vec3 n = load3(r, i.args[0], k), in = load3(r, i.args[1], k), ng = load3(r, nref, k);
-    store3(r, i.dst, k, glm::dot(in, ng) < 0.0f ? n : -n);
-  });
+  const View3 n = view3(r, i.args[0]), in = view3(r, i.args[1]), ng = view3(r, nref);
+  const Out3 d = out3(r, i.dst);
+  const int L = r.lanes(i.dst);
+  for (int k = 0; k < L; ++k) {
+    const float s = glm::dot(in[k], ng[k]) < 0.0f ? 1.0f : -1.0f;
+    d.set(k, n[k] * s);
+  }
 }
 void op_faceforward(ShaderRun& r, const Instr& i) { faceforward_impl(r, i, r.global("Ng")); }
 void op_faceforward3(ShaderRun& r, const Instr& i) { faceforward_impl(r, i, i.args[2]); }
 void op_reflect(ShaderRun& r, const Instr& i) {
-  each(r, i.dst, [&](int k) {
-    Vec3 in = load3(r, i.args[0], k), n = load3(r, i.args[1], k);
-    store3(r, i.dst, k, in - 2.0f * glm::dot(in, n) * n);
-  });
+  const View3 in = view3(r, i.args[0]), n = view3(r, i.args[1]);
+  const Out3 d = out3(r, i.dst);
+  const int L = r.lanes(i.dst);
+  for (int k = 0; k < L; ++k) d.set(k, in[k] - 2.0f * glm::dot(in[k], n[k]) * n[k]);
 }
 Vec3 refract3(Vec3 in, Vec3 n, float eta) {
   float c = glm::dot(in, n);

@@ -80,10 +80,11 @@ void sum_lights(ShaderRun& r, int dst, bool diffuse_term, W weight) {
 
 std::vector<Vec3> normalized(const ShaderRun& r, int reg, int L) {
   std::vector<Vec3> out(L);
+  const View3 v = view3(r, reg);
   for (int k = 0; k < L; ++k) {
-    Vec3 v = load3(r, reg, k);
-    float l = glm::length(v);
-    out[k] = l > 0.0f ? v / l : Vec3(0.0f);
+    const Vec3 x = v[k];
+    const float l2 = glm::dot(x, x);
+    out[k] = l2 > 0.0f ? x * (1.0f / std::sqrt(l2)) : Vec3(0.0f);
   }
   return out;
 }

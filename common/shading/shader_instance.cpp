@@ -5,6 +5,7 @@
 #include "common/reyes/grid.h"
 #include "common/rib/params.h"
 #include "common/shading/vm.h"
+#include "common/sl/uniformity.h"
 
 namespace reyes {
 
@@ -28,6 +29,31 @@ const ShaderInstance::Value* ShaderInstance::value_of(const std::string& param) 
   for (const Value& v : values)
     if (program->params[v.param].name == param) return &v;
   return nullptr;
+}
+
+std::shared_ptr<const sl::Program> ShaderInstance::program_for(const std::vector<GridUserVar>* primvars) const {
+  if (!primvars || primvars->empty()) return program;
+  std::vector<int> promote;
+  for (const GridUserVar& u : *primvars) {
+    if (u.uniform) continue;
+    for (size_t k = 0; k < program->params.size(); ++k) {
+      const sl::ProgramParam& p = program->params[k];
+      if (p.name == u.name && !program->regs[p.reg].varying && p.type.base != Base::String &&
+          u.components == program->regs[p.reg].comps())
+        promote.push_back(static_cast<int>(k));
+    }
+  }
+  if (promote.empty()) return program;
+  std::lock_guard<std::mutex> lock(variants_mu_);
+  auto& v = variants_[promote];
+  if (!v) {
+    auto copy = std::make_shared<sl::Program>(*program);
+    for (int k : promote) copy->regs[copy->params[k].reg].varying = true;
+    sl::CompileLog quiet;
+    sl::infer_uniformity(*copy, quiet);
+    v = std::move(copy);
+  }
+  return v;
 }
 
 void ShaderInstance::bind(ShaderRun& run, const std::vector<GridUserVar>* primvars) const {

@@ -3,7 +3,9 @@
 // program, the parameter values the request gave (converted to the shader's own types,
 // points/vectors/normals taken from the shader's space into camera space), and that space.
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -28,7 +30,17 @@ struct ShaderInstance {
   Mat4 camera_from_shader{1.0};
   SourceLoc loc;
 
+ private:
+  mutable std::mutex variants_mu_;
+  mutable std::map<std::vector<int>, std::shared_ptr<const sl::Program>> variants_;
+
+ public:
+
   const std::string& name() const { return program->name; }
+  // The program to run on a grid with these primitive variables: when one of them is
+  // varying and feeds a parameter the compiler inferred uniform, a variant with that
+  // parameter varying (uniformity inferred again; made once per set and kept).
+  std::shared_ptr<const sl::Program> program_for(const std::vector<GridUserVar>* primvars) const;
   const Value* value_of(const std::string& param) const;
   // Sets the bound values into `run`; primitive variables with a parameter's name (and
   // type) override it, per point.

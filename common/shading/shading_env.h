@@ -43,7 +43,7 @@ struct ShadingEnv {
   // Message passing: the shaders run before this one on the same grid.
   std::map<std::string, const ShaderRun*> others;  // "surface", "displacement", "atmosphere"
   const ShaderRun* current_light = nullptr;         // inside illuminance, for lightsource()
-  int loop_limit = 100000;                          // Option "limits" "shaderloop"
+  long loop_limit = 10000000;  // Option "limits" "shaderloop": loop iterations per run
   std::function<void(const std::string&)> print;    // printf(); null: dropped
   std::function<void(const std::string&)> warn_once;  // a warning shown once per render
 };

@@ -23,7 +23,7 @@ struct ShadeContext {
   Mat4 camera_from_object{1.0};
   bool flip_normals = false;
   uint64_t seed = 0;  // (primitive, piece, frame): per-point randomness depends on nothing else
-  int loop_limit = 100000;
+  long loop_limit = 10000000;
 };
 
 class SurfaceShader {

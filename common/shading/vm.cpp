@@ -136,11 +136,12 @@ void ShaderRun::exec_if(const Instr& i) {
 
 void ShaderRun::exec_loop(const Instr& i) {
   push(FrameKind::Loop, nullptr, false, false);
-  for (long iter = 0;; ++iter) {
-    if (iter >= env_.loop_limit)
-      throw ShaderError(where(i.at) + ": a loop of shader \"" + prog_->name + "\" ran past " +
+  for (;;) {
+    // One budget for all the loops of a run, so nested loops cannot multiply it.
+    if (++iterations_ > env_.loop_limit)
+      throw ShaderError(where(i.at) + ": the loops of shader \"" + prog_->name + "\" ran past " +
                         std::to_string(env_.loop_limit) +
-                        " iterations (Option \"limits\" \"shaderloop\")");
+                        " iterations on one grid (Option \"limits\" \"shaderloop\")");
     exec_block(i.blocks[0]);
     Frame& loop = masks_.back();
     if (loop.count == 0) break;
@@ -247,14 +248,21 @@ void pack(ShaderRun& r, const Instr& i) {
 }
 
 void dot(ShaderRun& r, const Instr& i) {
-  each(r, i.dst, [&](int k) {
-    Vec3 a = load3(r, i.a, k), b = load3(r, i.b, k);
-    r.reg(i.dst)[k] = a.x * b.x + a.y * b.y + a.z * b.z;
-  });
+  const View3 a = view3(r, i.a), b = view3(r, i.b);
+  float* __restrict d = r.reg(i.dst);
+  const int L = r.lanes(i.dst);
+  if (a.step && b.step) {
+    for (int k = 0; k < L; ++k) d[k] = a.x[k] * b.x[k] + a.y[k] * b.y[k] + a.z[k] * b.z[k];
+    return;
+  }
+  for (int k = 0; k < L; ++k) d[k] = glm::dot(a[k], b[k]);
 }
 
 void cross(ShaderRun& r, const Instr& i) {
-  each(r, i.dst, [&](int k) { store3(r, i.dst, k, glm::cross(load3(r, i.a, k), load3(r, i.b, k))); });
+  const View3 a = view3(r, i.a), b = view3(r, i.b);
+  const Out3 d = out3(r, i.dst);
+  const int L = r.lanes(i.dst);
+  for (int k = 0; k < L; ++k) d.set(k, glm::cross(a[k], b[k]));
 }
 
 // Row-vector matrices (RenderMan): A * B applies A first; glm's column form is B' * A'.

@@ -91,6 +91,7 @@ class ShaderRun {
   std::vector<bool> param_set_;
   std::vector<Frame> masks_;
   const sl::Instr* cur_ = nullptr;
+  long iterations_ = 0;  // loop iterations so far, all loops together
 };
 
 }  // namespace reyes

@@ -66,6 +66,31 @@ void map3(ShaderRun& r, int dst, int a, int b, int e, F f) {
   }
 }
 
+// Views of a register for per-point loops: the component pointers are looked up once,
+// and a uniform register answers with its one value for every point.
+struct View1 {
+  const float* p;
+  int step;  // 1 varying, 0 uniform
+  float operator[](int k) const { return p[k * step]; }
+};
+struct View3 {
+  const float *x, *y, *z;
+  int step;
+  Vec3 operator[](int k) const {
+    const int i = k * step;
+    return Vec3(x[i], y[i], z[i]);
+  }
+};
+struct Out3 {
+  float *x, *y, *z;
+  void set(int k, const Vec3& v) const { x[k] = v.x, y[k] = v.y, z[k] = v.z; }
+};
+inline View1 view1(const ShaderRun& r, int reg) { return {r.reg(reg), r.varying(reg) ? 1 : 0}; }
+inline View3 view3(const ShaderRun& r, int reg) {
+  return {r.reg(reg, 0), r.reg(reg, 1), r.reg(reg, 2), r.varying(reg) ? 1 : 0};
+}
+inline Out3 out3(ShaderRun& r, int reg) { return {r.reg(reg, 0), r.reg(reg, 1), r.reg(reg, 2)}; }
+
 // Reads point i of a triple register as a Vec3 (uniform registers answer for every i).
 inline Vec3 load3(const ShaderRun& r, int reg, int i) {
   const int k = r.varying(reg) ? i : 0;

@@ -54,6 +54,7 @@ struct Expr {
   Base cast_to = Base::Void;
   bool has_space = false;
   bool postfix = false;
+  int depth = 1;  // of the tree below and including this node (bounded by the parser)
   std::vector<ExprPtr> kids;
 
   // checked

@@ -218,6 +218,11 @@ class Checker {
   }
 
   void light_stmt(Stmt& s) {
+    if (s.kind == StmtKind::Illuminance) {
+      // An optional leading category string: by type, so a string variable works too.
+      const bool has_cat = !s.exprs.empty() && s.exprs[0] && expr(*s.exprs[0]).base == Base::String;
+      if (!has_cat) s.exprs.insert(s.exprs.begin(), nullptr);
+    }
     const FuncDef* sh = shader_of();
     const bool in_light = sh && sh->shader == ShaderKind::Light;
     const char* what = s.kind == StmtKind::Illuminance ? "illuminance" : s.kind == StmtKind::Solar ? "solar" : "illuminate";

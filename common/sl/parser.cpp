@@ -1,5 +1,6 @@
 #include "common/sl/parser.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace reyes::sl {
@@ -9,6 +10,10 @@ namespace {
 struct SyntaxError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// Nesting beyond this (parentheses, operators, statements) is refused: every later stage
+// walks the tree recursively, so its depth must stay bounded.
+constexpr int kMaxNesting = 256;
 
 bool shader_kind(const std::string& w, ShaderKind& k) {
   static constexpr struct { const char* n; ShaderKind k; } kKinds[] = {
@@ -188,7 +193,8 @@ class Parser {
   }
 
   int array_size() {
-    if (peek().kind != Tok::Number || peek().number < 1 || peek().number != int(peek().number))
+    if (peek().kind != Tok::Number || peek().number < 1 || peek().number > 65536 ||
+        peek().number != int(peek().number))
       fail("a positive whole array size");
     return static_cast<int>(next().number);
   }
@@ -229,6 +235,7 @@ class Parser {
   }
 
   StmtPtr statement() {
+    Nest guard(*this);
     SrcLoc at = peek().at;
     if (is("{")) return block();
     if (accept(";")) return make(StmtKind::Empty, at);
@@ -325,10 +332,6 @@ class Parser {
       while (accept(","));
     }
     expect(")");
-    if (k == StmtKind::Illuminance) {
-      bool has_cat = !args.empty() && args[0]->kind == ExprKind::String;
-      if (!has_cat) args.insert(args.begin(), nullptr);
-    }
     s->exprs = std::move(args);
     s->body.push_back(statement());
     return s;
@@ -379,13 +382,14 @@ class Parser {
     e->name = op;
     e->kids.push_back(std::move(a));
     e->kids.push_back(std::move(b));
-    return e;
+    return sized(std::move(e));
   }
 
   // A comma expression is not RSL; `expr` is an assignment expression.
   ExprPtr expr() { return expr_no_comma(); }
 
   ExprPtr expr_no_comma() {
+    Nest guard(*this);
     ExprPtr lhs = ternary();
     for (const char* op : {"=", "+=", "-=", "*=", "/="}) {
       if (is(op)) {
@@ -394,7 +398,7 @@ class Parser {
         e->name = op;
         e->kids.push_back(std::move(lhs));
         e->kids.push_back(expr_no_comma());
-        return e;
+        return sized(std::move(e));
       }
     }
     return lhs;
@@ -408,7 +412,7 @@ class Parser {
     e->kids.push_back(expr_no_comma());
     expect(":");
     e->kids.push_back(expr_no_comma());
-    return e;
+    return sized(std::move(e));
   }
 
   template <class Next>
@@ -433,6 +437,7 @@ class Parser {
   ExprPtr dot() { return left_assoc({"."}, &Parser::unary); }
 
   ExprPtr unary() {
+    Nest guard(*this);
     if (is("-") || is("!") || is("+")) {
       const Token& op = next();
       ExprPtr operand = unary();
@@ -440,14 +445,14 @@ class Parser {
       auto e = node(ExprKind::Unary, op.at);
       e->name = op.text;
       e->kids.push_back(std::move(operand));
-      return e;
+      return sized(std::move(e));
     }
     if (is("++") || is("--")) {
       const Token& op = next();
       auto e = node(ExprKind::IncDec, op.at);
       e->name = op.text;
       e->kids.push_back(unary());
-      return e;
+      return sized(std::move(e));
     }
     if (is_type_word()) return cast();
     return postfix();
@@ -464,7 +469,7 @@ class Parser {
       e->str = next().text;
     }
     e->kids.push_back(unary());
-    return e;
+    return sized(std::move(e));
   }
 
   ExprPtr postfix() {
@@ -475,13 +480,13 @@ class Parser {
         ix->kids.push_back(std::move(e));
         ix->kids.push_back(expr());
         expect("]");
-        e = std::move(ix);
+        e = sized(std::move(ix));
       } else if (is("++") || is("--")) {
         auto inc = node(ExprKind::IncDec, peek().at);
         inc->name = next().text;
         inc->postfix = true;
         inc->kids.push_back(std::move(e));
-        e = std::move(inc);
+        e = sized(std::move(inc));
       } else {
         return e;
       }
@@ -511,7 +516,7 @@ class Parser {
         while (accept(","));
       }
       expect(")");
-      return e;
+      return sized(std::move(e));
     }
     if (is("(")) return paren();
     fail("an expression");
@@ -531,12 +536,37 @@ class Parser {
                      "16 (a matrix), not " + std::to_string(t->kids.size()));
       throw SyntaxError("tuple");
     }
-    return t;
+    return sized(std::move(t));
+  }
+
+  // Counts one level of parser recursion for the guard's lifetime.
+  struct Nest {
+    Parser& p;
+    explicit Nest(Parser& parser) : p(parser) {
+      if (++p.nesting_ > kMaxNesting) {
+        --p.nesting_;
+        p.log_.error(p.peek().at, "nested more than " + std::to_string(kMaxNesting) + " levels deep");
+        throw SyntaxError("nesting");
+      }
+    }
+    ~Nest() { --p.nesting_; }
+  };
+  // Sets a node's depth from its children; refuses trees deeper than the limit.
+  ExprPtr sized(ExprPtr e) {
+    int d = 0;
+    for (const auto& k : e->kids) d = std::max(d, k ? k->depth : 0);
+    e->depth = d + 1;
+    if (e->depth > kMaxNesting) {
+      log_.error(e->at, "expression nested more than " + std::to_string(kMaxNesting) + " levels deep");
+      throw SyntaxError("depth");
+    }
+    return e;
   }
 
   const std::vector<Token>& t_;
   CompileLog& log_;
   size_t p_ = 0;
+  int nesting_ = 0;
 };
 
 }  // namespace

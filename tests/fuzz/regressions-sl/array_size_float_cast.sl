@@ -1,0 +1,1 @@
+surface f() { float a[1e10]; }
