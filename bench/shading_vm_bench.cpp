@@ -17,6 +17,7 @@
 #include "common/shading/light.h"
 #include "common/shading/noise.h"
 #include "common/shading/shader_instance.h"
+#include "common/shading/shading_scratch.h"
 #include "common/shading/surface_shader.h"
 #include "common/shading/vm_shaders.h"
 #include "common/sl/compile.h"
@@ -124,7 +125,10 @@ void BM_ShadeGrid(benchmark::State& state, Surf surf, bool sl_lights) {
   }
   ShadeContext ctx;
   for (const LightShader& l : lights) ctx.lights.push_back(&l);
+  ShadingScratch scratch;  // reused grid after grid, as the bucket renderer does
+  ctx.scratch = &scratch;
   for (auto _ : state) {
+    scratch.begin_grid();
     shader->shade(g, ctx);
     benchmark::DoNotOptimize(g.Ci.data());
     benchmark::ClobberMemory();

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/reyes/dice.h"
+#include "common/shading/shading_scratch.h"
 #include "common/shading/vm_shaders.h"
 #include "common/reyes/pixel_filter.h"
 #include "common/reyes/resolve.h"
@@ -96,6 +97,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
   st.used_fragments = st.used_fragments || transparent;
 
   std::vector<Piece> stack;
+  ShadingScratch scratch;  // shading memory reused by every grid of this bucket
   for (uint32_t index : cand) {
     const ScenePrimitive& prim = scene.primitives[index];
     stack.clear();
@@ -139,7 +141,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         dice(piece, d.nu, d.nv, *fresh);
         ++st.grids;
         st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
-        shade_grid(scene, piece, setup.seed(), *fresh);
+        shade_grid(scene, piece, setup.seed(), *fresh, &scratch);
         project_grid(cam, *fresh);
         if (prim.moves() && dims.time) dice_motion_keys(piece, d.nu, d.nv, cam, *fresh);
         if (ctx.grids && ctx.grids->insert(key, fresh)) ++st.grids_shaded_again;
@@ -175,6 +177,8 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
     ictx.perspective = cam.perspective();
     ictx.seed = setup.seed();
     ictx.loop_limit = opt.limits.shader_loop;
+    ictx.scratch = &scratch;
+    scratch.begin_grid();
     run_imager(*scene.imager, tile, ictx);
   }
   return tile;

@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "common/core/sample_hash.h"
+#include "common/shading/shading_scratch.h"
 #include "common/shading/vm_shaders.h"
 
 #include "common/shading/surface_shader.h"
@@ -26,7 +27,11 @@ uint64_t piece_seed(const Scene& scene, const Piece& piece, uint32_t frame_seed)
 
 }  // namespace
 
-void shade_grid(const Scene& scene, const Piece& piece, uint32_t frame_seed, Grid& g) {
+void shade_grid(const Scene& scene, const Piece& piece, uint32_t frame_seed, Grid& g,
+                ShadingScratch* scratch) {
+  ShadingScratch local;
+  if (!scratch) scratch = &local;
+  scratch->begin_grid();
   const ScenePrimitive& prim = *piece.prim;
   const Attributes& attrs = *prim.attrs;
   ShadeContext ctx;
@@ -39,6 +44,7 @@ void shade_grid(const Scene& scene, const Piece& piece, uint32_t frame_seed, Gri
   ctx.flip_normals = prim.shape->flip_normal;
   ctx.seed = piece_seed(scene, piece, frame_seed);
   ctx.loop_limit = scene.options.limits.shader_loop;
+  ctx.scratch = scratch;
   if (attrs.displacement) {
     std::vector<Vec3> undisplaced;
     if (!attrs.true_displacement) undisplaced = g.P;

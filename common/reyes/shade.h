@@ -10,9 +10,13 @@
 
 namespace reyes {
 
+struct ShadingScratch;
+
 // `frame_seed` and the piece seed per-point randomness (random(), cellnoise offsets), so a
 // grid shades to the same values whichever bucket, thread or worker shades it.
-void shade_grid(const Scene& scene, const Piece& piece, uint32_t frame_seed, Grid& grid);
+// `scratch` is memory the calling thread reuses from grid to grid (null: a fresh one).
+void shade_grid(const Scene& scene, const Piece& piece, uint32_t frame_seed, Grid& grid,
+                ShadingScratch* scratch = nullptr);
 void project_grid(const Camera& camera, Grid& grid);
 
 }  // namespace reyes

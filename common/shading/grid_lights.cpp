@@ -10,24 +10,10 @@ namespace reyes {
 
 namespace {
 
-void fill(std::vector<float> (&dst)[3], int n, float v) {
-  for (auto& c : dst) c.assign(n, v);
-}
-
-// A built-in light (light.cpp) over the grid, converted to the SoA layout.
+// A built-in light (light.cpp) over the grid.
 void builtin_light(const LightShader& light, const float* const P[3], bool varying, int n, LightResult& out) {
-  std::vector<Vec3> pos(n), L;
-  std::vector<Color> Cl;
-  for (int k = 0; k < n; ++k) {
-    const int s = varying ? k : 0;
-    pos[k] = Vec3(P[0][s], P[1][s], P[2][s]);
-  }
-  illuminate(light, pos, L, Cl);
-  fill(out.L, n, 0.0f);
-  fill(out.Cl, n, 0.0f);
-  fill(out.Ol, n, 1.0f);
-  for (int k = 0; k < n; ++k)
-    for (int c = 0; c < 3; ++c) out.L[c][k] = L[k][c], out.Cl[c][k] = Cl[k][c];
+  illuminate(light, P, varying, n, out.L, out.Cl);
+  for (auto& c : out.Ol) c.assign(n, 1.0f);
   out.ambient = light.kind == LightKind::Ambient;
 }
 
@@ -51,6 +37,7 @@ float param_float(const ShaderRun& run, const char* name) {
 
 }  // namespace
 
+GridLights::GridLights(const std::vector<const LightShader*>& lights) : lights_(lights) {}
 GridLights::~GridLights() = default;
 
 std::vector<LightResult>& GridLights::at(const ShadingEnv& env, const float* const P[3], bool varying,
@@ -72,12 +59,14 @@ std::vector<LightResult>& GridLights::at(const ShadingEnv& env, const float* con
 void GridLights::evaluate(const ShadingEnv& surface_env, const float* const P[3], bool varying,
                           const float* const N[3], bool n_varying) {
   const int n = surface_env.n;
-  results_.clear();
+  for (LightResult& r : results_) r.run.reset();
   envs_.clear();
   results_.resize(lights_.size());
+  if (arenas_.size() < lights_.size()) arenas_.resize(lights_.size());
   for (size_t li = 0; li < lights_.size(); ++li) {
     const LightShader& light = *lights_[li];
     LightResult& out = results_[li];
+    out.run.reset();
     out.categories = light.categories;
     out.nondiffuse = light.nondiffuse;
     out.nonspecular = light.nonspecular;
@@ -89,7 +78,7 @@ void GridLights::evaluate(const ShadingEnv& surface_env, const float* const P[3]
     owned->camera_from_shader = light.vm->camera_from_shader;
     owned->lights = nullptr;
     owned->others.clear();
-    auto run = std::make_unique<ShaderRun>(light.vm->program, *owned);
+    auto run = std::make_unique<ShaderRun>(light.vm->program, *owned, &arenas_[li]);
     light.vm->bind(*run, nullptr);
     std::vector<float> soa(3 * static_cast<size_t>(n));
     for (const char* g : {"Ps", "P"}) {

@@ -25,8 +25,13 @@ struct LightResult {
 
 class GridLights {
  public:
-  explicit GridLights(const std::vector<const LightShader*>& lights) : lights_(lights) {}
+  explicit GridLights(const std::vector<const LightShader*>& lights);
   ~GridLights();
+  // Another grid's lights: results are recomputed at the next at(), reusing the memory.
+  void reset(const std::vector<const LightShader*>& lights) {
+    lights_ = lights;
+    valid_ = false;
+  }
 
   // Every light evaluated at surface positions P (three arrays of n, or one point when
   // not varying). Recomputed only when P changes.
@@ -40,6 +45,7 @@ class GridLights {
   std::vector<const LightShader*> lights_;
   std::vector<LightResult> results_;
   std::vector<std::unique_ptr<ShadingEnv>> envs_;  // the environments the light runs use
+  std::vector<std::vector<float>> arenas_;          // register arenas of the light runs, reused
   std::vector<float> cached_P_;
   bool valid_ = false;
 };

@@ -27,9 +27,10 @@ struct LightShader {
   bool nondiffuse = false, nonspecular = false;
 };
 
-// Computes for every point: L (from surface to light, unnormalized, as in RSL) and Cl.
-// Ambient lights have no direction; callers treat them apart.
-void illuminate(const LightShader& light, const std::vector<Vec3>& P, std::vector<Vec3>& L,
-                std::vector<Color>& Cl);
+// Computes for every point of P (three arrays of n, or one point when not varying): L, from
+// the surface towards the light (unnormalized, as a surface shader sees it), and Cl.
+// Ambient lights have no direction (L = 0); callers treat them apart.
+void illuminate(const LightShader& light, const float* const P[3], bool varying, int n,
+                std::vector<float> (&L)[3], std::vector<float> (&Cl)[3]);
 
 }  // namespace reyes

@@ -2,7 +2,9 @@
 #include <cmath>
 
 #include "common/rib/params.h"
+#include "common/shading/grid_binding.h"
 #include "common/shading/illuminance.h"
+#include "common/shading/shading_scratch.h"
 #include "common/shading/surface_shader.h"
 
 namespace reyes {
@@ -25,6 +27,19 @@ void facing_vectors(const Grid& g, bool perspective, std::vector<Vec3>& Nf, std:
     Nf[i] = glm::dot(In, Ng) < 0.0f ? N : -N;
     V[i] = -In;
   }
+}
+
+// Every light of the primitive at the grid's points (built-in lights in C++, lights written
+// in the shading language on the VM), in the thread's reused scratch memory.
+const std::vector<LightResult>& evaluate_lights(const Grid& g, const ShadeContext& ctx, ShadingScratch& sc) {
+  const size_t n = g.P.size();
+  sc.soa.resize(6 * n);
+  for (size_t k = 0; k < n; ++k)
+    for (int c = 0; c < 3; ++c) sc.soa[c * n + k] = g.P[k][c], sc.soa[(3 + c) * n + k] = g.N[k][c];
+  const float* P[3] = {sc.soa.data(), sc.soa.data() + n, sc.soa.data() + 2 * n};
+  const float* N[3] = {sc.soa.data() + 3 * n, sc.soa.data() + 4 * n, sc.soa.data() + 5 * n};
+  sc.lights.reset(ctx.lights);
+  return sc.lights.at(make_shading_env(g, ctx), P, true, N, true);
 }
 
 class StandardSurface : public SurfaceShader {
@@ -100,14 +115,15 @@ class LitSurface : public StandardSurface {
 
   void shade(Grid& g, const ShadeContext& ctx) const override {
     const bool perspective = ctx.perspective;
-    const auto& lights = ctx.lights;
     const size_t n = g.P.size();
     std::vector<Vec3> Nf, V;
     facing_vectors(g, perspective, Nf, V);
     LightingResult lr;
     const bool want_spec = p_.Ks != 0.0f;
     const bool want_diff = p_.Kd != 0.0f;
-    illuminance(lights, g.P, Nf, V, p_.roughness, want_diff, want_spec, lr);
+    ShadingScratch local;
+    illuminance(evaluate_lights(g, ctx, ctx.scratch ? *ctx.scratch : local), Nf, V, p_.roughness, want_diff,
+                want_spec, lr);
     g.Ci.resize(n);
     g.Oi.resize(n);
     for (size_t i = 0; i < n; ++i) {

@@ -13,6 +13,7 @@ namespace reyes {
 
 class ParamList;
 class Camera;
+struct ShadingScratch;
 
 // What shading one grid needs besides the grid: its lights and where it is.
 struct ShadeContext {
@@ -24,6 +25,7 @@ struct ShadeContext {
   bool flip_normals = false;
   uint64_t seed = 0;  // (primitive, piece, frame): per-point randomness depends on nothing else
   long loop_limit = 10000000;
+  ShadingScratch* scratch = nullptr;  // reused memory of this thread (never null in shade_grid)
 };
 
 class SurfaceShader {

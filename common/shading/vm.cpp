@@ -13,8 +13,9 @@ using sl::Instr;
 using sl::Op;
 using namespace shadeops;
 
-ShaderRun::ShaderRun(std::shared_ptr<const sl::Program> program, ShadingEnv& env)
-    : prog_(std::move(program)), env_(env), n_(std::max(env.n, 1)) {
+ShaderRun::ShaderRun(std::shared_ptr<const sl::Program> program, ShadingEnv& env,
+                     std::vector<float>* arena)
+    : prog_(std::move(program)), env_(env), n_(std::max(env.n, 1)), arena_(arena ? arena : &own_) {
   allocate();
   param_set_.assign(prog_->params.size(), false);
   Frame all;
@@ -31,12 +32,15 @@ void ShaderRun::allocate() {
     offset_[r] = total;
     total += static_cast<size_t>(regs[r].comps()) * (regs[r].varying ? n_ : 1);
   }
-  arena_.assign(total, 0.0f);
+  if (arena_->size() < total) arena_->resize(total);
+  base_ = arena_->data();
   strings_.assign(regs.size(), std::string());
   for (size_t r = 0; r < regs.size(); ++r) {
+    const size_t len = static_cast<size_t>(regs[r].comps()) * (regs[r].varying ? n_ : 1);
+    if (regs[r].kind == sl::RegKind::Variable) std::fill_n(base_ + offset_[r], len, 0.0f);
     if (regs[r].kind != sl::RegKind::Const) continue;
     if (regs[r].base == sl::Base::String) strings_[r] = regs[r].svalue;
-    else std::copy(regs[r].value.begin(), regs[r].value.end(), arena_.begin() + offset_[r]);
+    else std::copy(regs[r].value.begin(), regs[r].value.end(), base_ + offset_[r]);
   }
 }
 

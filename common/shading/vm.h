@@ -20,15 +20,18 @@ struct ShaderError : std::runtime_error {
 
 class ShaderRun {
  public:
-  ShaderRun(std::shared_ptr<const sl::Program> program, ShadingEnv& env);
+  // `arena`, if given, holds the registers (reused from run to run: only variables and
+  // constants are initialised; temporaries are always written before they are read).
+  ShaderRun(std::shared_ptr<const sl::Program> program, ShadingEnv& env,
+            std::vector<float>* arena = nullptr);
 
   const sl::Program& program() const { return *prog_; }
   ShadingEnv& env() const { return env_; }
   int n() const { return n_; }
 
   // Registers: component k of register r; n floats when varying, one when uniform.
-  float* reg(int r, int k = 0) { return arena_.data() + offset_[r] + k * lanes(r); }
-  const float* reg(int r, int k = 0) const { return arena_.data() + offset_[r] + k * lanes(r); }
+  float* reg(int r, int k = 0) { return base_ + offset_[r] + k * lanes(r); }
+  const float* reg(int r, int k = 0) const { return base_ + offset_[r] + k * lanes(r); }
   bool varying(int r) const { return prog_->regs[r].varying; }
   int lanes(int r) const { return varying(r) ? n_ : 1; }
   int comps(int r) const { return prog_->regs[r].comps(); }
@@ -85,7 +88,9 @@ class ShaderRun {
   std::shared_ptr<const sl::Program> prog_;
   ShadingEnv& env_;
   int n_;
-  std::vector<float> arena_;
+  std::vector<float> own_;        // the registers, unless the caller lent an arena
+  std::vector<float>* arena_;
+  float* base_ = nullptr;
   std::vector<size_t> offset_;
   std::vector<std::string> strings_;
   std::vector<bool> param_set_;

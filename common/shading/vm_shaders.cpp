@@ -2,6 +2,7 @@
 
 #include "common/shading/grid_binding.h"
 #include "common/shading/grid_lights.h"
+#include "common/shading/shading_scratch.h"
 
 namespace reyes {
 
@@ -13,11 +14,13 @@ class VmSurface : public SurfaceShader {
   const std::string& name() const override { return inst_->name(); }
 
   void shade(Grid& g, const ShadeContext& ctx) const override {
+    ShadingScratch local;
+    ShadingScratch& sc = ctx.scratch ? *ctx.scratch : local;
     ShadingEnv env = make_shading_env(g, ctx);
     env.camera_from_shader = inst_->camera_from_shader;
-    GridLights lights(ctx.lights);
-    env.lights = &lights;
-    ShaderRun run(inst_->program_for(&g.user), env);
+    sc.lights.reset(ctx.lights);
+    env.lights = &sc.lights;
+    ShaderRun run(inst_->program_for(&g.user), env, sc.arena());
     bind_grid_globals(run, g, ctx.perspective);
     inst_->bind(run, &g.user);
     run.run();
@@ -38,7 +41,7 @@ std::shared_ptr<const SurfaceShader> make_vm_surface(std::shared_ptr<const Shade
 void run_displacement(const ShaderInstance& inst, Grid& g, const ShadeContext& ctx) {
   ShadingEnv env = make_shading_env(g, ctx);
   env.camera_from_shader = inst.camera_from_shader;
-  ShaderRun run(inst.program_for(&g.user), env);
+  ShaderRun run(inst.program_for(&g.user), env, ctx.scratch ? ctx.scratch->arena() : nullptr);
   bind_grid_globals(run, g, ctx.perspective);
   inst.bind(run, &g.user);
   run.run();
@@ -49,7 +52,7 @@ void run_displacement(const ShaderInstance& inst, Grid& g, const ShadeContext& c
 void run_atmosphere(const ShaderInstance& inst, Grid& g, const ShadeContext& ctx) {
   ShadingEnv env = make_shading_env(g, ctx);
   env.camera_from_shader = inst.camera_from_shader;
-  ShaderRun run(inst.program_for(&g.user), env);
+  ShaderRun run(inst.program_for(&g.user), env, ctx.scratch ? ctx.scratch->arena() : nullptr);
   bind_grid_globals(run, g, ctx.perspective);
   set_triple_global(run, "Ci", g.Ci);
   set_triple_global(run, "Oi", g.Oi);
@@ -71,7 +74,7 @@ void run_imager(const ShaderInstance& inst, Tile& tile, const ShadeContext& ctx)
   env.seed = ctx.seed;
   env.loop_limit = ctx.loop_limit;
   env.camera_from_shader = inst.camera_from_shader;
-  ShaderRun run(inst.program, env);
+  ShaderRun run(inst.program, env, ctx.scratch ? ctx.scratch->arena() : nullptr);
   std::vector<Vec3> P(env.n), Ci(env.n), Oi(env.n);
   std::vector<float> alpha(env.n);
   for (int y = 0; y < h; ++y)
