@@ -1,6 +1,6 @@
-// The shading-language VM against the built-in C++ shaders: shaded points per second on one
-// thread (items/s) for plastic under three lights (built-in lights, then the lights as .sl
-// too), a 4-octave fractal-noise surface, and a whole frame of scenes/demo.rib.
+// The shading-language VM: shaded points per second on one thread (items/s) for plastic.sl
+// under three .sl lights against the same shading written by hand in C++, a 4-octave
+// fractal-noise surface, and a whole frame of scenes/demo.rib.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -65,25 +65,61 @@ std::shared_ptr<const ShaderInstance> instance(std::shared_ptr<const sl::Program
   return make_shader_instance(std::move(p), ParamList(), Mat4(1.0), SourceLoc{"bench", 0}, nullptr);
 }
 
-// distantlight, pointlight, spotlight with their default parameters (identity shader space),
-// built in or as .sl: the two sets light the grid identically. The built-in surfaces
-// (illuminance.cpp) never run a light's `vm`: they read kind/color/from/axis, set here for
-// both sets, so "plastic_builtin_3sllights" is the built-in pair again, as a baseline.
-std::vector<LightShader> make_lights(bool sl_lights) {
+// distantlight, pointlight, spotlight (shaders/*.sl) with their default parameters
+// (identity shader space).
+std::vector<LightShader> make_lights() {
   std::vector<LightShader> ls(3);
-  ls[0].name = "distantlight", ls[0].kind = LightKind::Distant;
-  ls[1].name = "pointlight", ls[1].kind = LightKind::Point;
-  ls[2].name = "spotlight", ls[2].kind = LightKind::Spot;
-  ls[2].cos_outside = std::cos(float(radians(30.0)));
-  ls[2].cos_inside = std::cos(float(radians(25.0)));
-  for (LightShader& l : ls) {
-    l.color = Color(1.0f);
-    l.from = Vec3(0.0f);
-    l.axis = Vec3(0, 0, 1);
-    if (sl_lights) l.vm = instance(compile_shipped(l.name));
-  }
+  ls[0].name = "distantlight";
+  ls[1].name = "pointlight";
+  ls[2].name = "spotlight";
+  for (LightShader& l : ls) l.vm = instance(compile_shipped(l.name));
   return ls;
 }
+
+// The same plastic under the same three lights (defaults: from (0,0,0), to (0,0,1), cone
+// 30 degrees, delta 5, beam 2), written by hand in C++ over the grid: the ceiling the VM is
+// measured against.
+class CppPlastic : public SurfaceShader {
+ public:
+  const std::string& name() const override { return name_; }
+  void shade(Grid& g, const ShadeContext&) const override {
+    const float cos_out = std::cos(float(radians(30.0))), cos_in = std::cos(float(radians(25.0)));
+    const size_t n = g.P.size();
+    for (size_t k = 0; k < n; ++k) {
+      const Vec3 P = g.P[k];
+      Vec3 N = glm::normalize(g.N[k]);
+      const Vec3 I = glm::normalize(P);
+      if (glm::dot(I, g.Ng[k]) >= 0.0f) N = -N;
+      const Vec3 V = -I;
+      Color diff(0.0f), spec(0.0f);
+      auto add = [&](Vec3 L, Color Cl) {
+        const float len = glm::length(L);
+        if (len <= 0.0f) return;
+        L /= len;
+        const float nl = glm::dot(N, L);
+        if (nl <= 0.0f) return;
+        diff += Cl * nl;
+        const Vec3 H = glm::normalize(L + V);
+        spec += Cl * std::pow(std::max(0.0f, glm::dot(N, H)), 8.0f / 0.1f);
+      };
+      add(Vec3(0, 0, -1), Color(1.0f));                      // distant, along +z
+      const Vec3 d = -P;                                      // point and spot at the origin
+      const float d2 = glm::dot(d, d);
+      add(d, Color(1.0f / d2));
+      const float ca = glm::dot(-d, Vec3(0, 0, 1)) / std::sqrt(d2);
+      if (ca > cos_out) {
+        const float t = std::clamp((ca - cos_out) / (cos_in - cos_out), 0.0f, 1.0f);
+        add(d, Color(ca * ca / d2 * t * t * (3 - 2 * t)));
+      }
+      const Color cs = g.Cs[k];
+      g.Oi[k] = g.Os[k];
+      g.Ci[k] = g.Os[k] * (cs * (0.5f * diff) + 0.5f * spec);
+    }
+  }
+
+ private:
+  std::string name_ = "cpp plastic";
+};
 
 // Bytes of VM registers one ShaderRun of `p` allocates (and zeroes) for n points.
 double arena_bytes(const sl::Program& p, int n) {
@@ -92,7 +128,7 @@ double arena_bytes(const sl::Program& p, int n) {
   return double(total * sizeof(float));
 }
 
-enum class Surf { BuiltinPlastic, VmPlastic, VmFbm };
+enum class Surf { CppPlastic, VmPlastic, VmFbm };
 
 const char* kFbm =
     "surface fbm() { float f = 0, a = 1, i; point p = transform(\"shader\", P) * 4;"
@@ -100,7 +136,7 @@ const char* kFbm =
 
 std::shared_ptr<const SurfaceShader> make_surface(Surf s) {
   switch (s) {
-    case Surf::BuiltinPlastic: return make_standard_surface("plastic", ParamList());
+    case Surf::CppPlastic: return std::make_shared<CppPlastic>();
     case Surf::VmPlastic: return make_vm_surface(instance(compile_shipped("plastic")));
     case Surf::VmFbm: {
       sl::CompileResult r = sl::compile_text(kFbm, "fbm.sl");
@@ -111,14 +147,14 @@ std::shared_ptr<const SurfaceShader> make_surface(Surf s) {
   return nullptr;
 }
 
-void BM_ShadeGrid(benchmark::State& state, Surf surf, bool sl_lights) {
+void BM_ShadeGrid(benchmark::State& state, Surf surf) {
   const int res = static_cast<int>(state.range(0));
   Grid g = make_grid(res);
   std::shared_ptr<const SurfaceShader> shader;
   std::vector<LightShader> lights;
   try {
     shader = make_surface(surf);
-    if (surf != Surf::VmFbm) lights = make_lights(sl_lights);
+    if (surf == Surf::VmPlastic) lights = make_lights();
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;
@@ -133,7 +169,7 @@ void BM_ShadeGrid(benchmark::State& state, Surf surf, bool sl_lights) {
     benchmark::DoNotOptimize(g.Ci.data());
     benchmark::ClobberMemory();
   }
-  // A digest of the result, to check that VM and built-in shade the same.
+  // A digest of the result, to check that the VM and the C++ reference shade the same.
   double sum = 0;
   for (const Color& c : g.Ci) sum += c.x + c.y + c.z;
   state.counters["Ci_mean"] = sum / (3.0 * double(g.Ci.size()));
@@ -142,15 +178,13 @@ void BM_ShadeGrid(benchmark::State& state, Surf surf, bool sl_lights) {
   if (surf == Surf::VmPlastic) arena += arena_bytes(*compile_shipped("plastic"), g.size());
   if (surf == Surf::VmFbm) arena += arena_bytes(*sl::compile_text(kFbm, "fbm.sl").program, g.size());
   for (const LightShader& l : lights)
-    if (l.vm && surf != Surf::BuiltinPlastic) arena += arena_bytes(*l.vm->program, g.size());
+    if (l.vm && surf != Surf::CppPlastic) arena += arena_bytes(*l.vm->program, g.size());
   state.counters["vm_arena_KiB"] = arena / 1024.0;
   state.SetItemsProcessed(int64_t(state.iterations()) * g.size());
 }
-BENCHMARK_CAPTURE(BM_ShadeGrid, plastic_builtin_3lights, Surf::BuiltinPlastic, false)->Arg(17)->Arg(33);
-BENCHMARK_CAPTURE(BM_ShadeGrid, plastic_vm_3lights, Surf::VmPlastic, false)->Arg(17)->Arg(33);
-BENCHMARK_CAPTURE(BM_ShadeGrid, plastic_builtin_3sllights, Surf::BuiltinPlastic, true)->Arg(17)->Arg(33);
-BENCHMARK_CAPTURE(BM_ShadeGrid, plastic_vm_3sllights, Surf::VmPlastic, true)->Arg(17)->Arg(33);
-BENCHMARK_CAPTURE(BM_ShadeGrid, fbm4_vm, Surf::VmFbm, false)->Arg(33);
+BENCHMARK_CAPTURE(BM_ShadeGrid, plastic_cpp_3lights, Surf::CppPlastic)->Arg(17)->Arg(33);
+BENCHMARK_CAPTURE(BM_ShadeGrid, plastic_vm_3lights, Surf::VmPlastic)->Arg(17)->Arg(33);
+BENCHMARK_CAPTURE(BM_ShadeGrid, fbm4_vm, Surf::VmFbm)->Arg(33);
 
 // The same fBm written in C++ on the noise shadeop's one-point form, for scale: what a
 // built-in surface doing this work would cost.
@@ -181,7 +215,7 @@ BENCHMARK(BM_ShadeGridFbmCpp)->Arg(33);
 
 // Whole frame of scenes/demo.rib on one thread: built-in shaders, and the shipped .sl ones
 // through the shader search path. Items are diced micropolygons (about the shaded points).
-void BM_FrameDemo(benchmark::State& state, bool sl_shaders) {
+void BM_FrameDemo(benchmark::State& state) {
   std::ifstream in(std::string(REYES_SCENES_DIR) + "/demo.rib");
   if (!in) {
     state.SkipWithError("scenes/demo.rib not found");
@@ -190,8 +224,6 @@ void BM_FrameDemo(benchmark::State& state, bool sl_shaders) {
   std::stringstream ss;
   ss << in.rdbuf();
   std::string text = ss.str();
-  if (sl_shaders)
-    text = std::string("Option \"searchpath\" \"shader\" \"") + REYES_SHADER_DIR + "\"\n" + text;
   Diagnostics diag;
   diag.set_quiet(true);
   BuildResult r = load_rib_text(text, "demo.rib", REYES_SCENES_DIR, diag);
@@ -210,8 +242,7 @@ void BM_FrameDemo(benchmark::State& state, bool sl_shaders) {
   state.counters["micropolygons"] = static_cast<double>(mp);
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(mp));
 }
-BENCHMARK_CAPTURE(BM_FrameDemo, builtin, false)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK_CAPTURE(BM_FrameDemo, sl, true)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FrameDemo)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace reyes

@@ -1,5 +1,16 @@
+# The shipped shaders, embedded in the binaries.
+file(GLOB REYES_SHIPPED_SHADERS ${PROJECT_SOURCE_DIR}/shaders/*.sl)
+set(REYES_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+add_custom_command(
+  OUTPUT ${REYES_EMBEDDED_SHADERS}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${REYES_EMBEDDED_SHADERS} -DDIR=${PROJECT_SOURCE_DIR}/shaders
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/shading/embed_shaders.cmake
+  DEPENDS ${REYES_SHIPPED_SHADERS} ${CMAKE_CURRENT_SOURCE_DIR}/shading/embed_shaders.cmake
+  COMMENT "Embedding shaders/*.sl")
+
 # The renderer core: everything the `reyes` CLI, the farm's workers and the tests share.
 add_library(reyes_core STATIC
+  ${REYES_EMBEDDED_SHADERS}
   core/diagnostics.cpp
   core/sha256.cpp
   rib/rib_request.cpp
@@ -35,7 +46,6 @@ add_library(reyes_core STATIC
   sl/lower.cpp
   sl/uniformity.cpp
   sl/compile.cpp
-  shading/light.cpp
   shading/vm.cpp
   shading/shadeops_registry.cpp
   shading/shadeops_math.cpp
@@ -51,8 +61,6 @@ add_library(reyes_core STATIC
   shading/shader_library.cpp
   shading/grid_binding.cpp
   shading/vm_shaders.cpp
-  shading/illuminance.cpp
-  shading/standard_surfaces.cpp
   shading/noise.cpp
   shading/color_space.cpp
   shading/spline.cpp

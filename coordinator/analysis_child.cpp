@@ -1,6 +1,7 @@
 #include "coordinator/analysis_child.h"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstring>
@@ -23,6 +24,18 @@ constexpr bool kSanitized = false;
 void cap(int resource, unsigned long long value) {
   rlimit r{static_cast<rlim_t>(value), static_cast<rlim_t>(value)};
   setrlimit(resource, &r);
+}
+
+// Bytes of address space the process has mapped already (its libraries reserve hundreds of
+// MiB before it does anything): the memory cap is counted on top of this, so that it means
+// what the analysis itself may use.
+unsigned long long mapped_bytes() {
+  FILE* f = std::fopen("/proc/self/statm", "r");
+  if (!f) return 0;
+  unsigned long long pages = 0;
+  if (std::fscanf(f, "%llu", &pages) != 1) pages = 0;
+  std::fclose(f);
+  return pages * static_cast<unsigned long long>(sysconf(_SC_PAGESIZE));
 }
 
 int analyse(const std::filesystem::path& data_dir, const std::string& key) {
@@ -57,7 +70,7 @@ bool run_analysis_child_if_asked(int argc, char** argv, int* rc) {
     *rc = 64;
     return true;
   }
-  if (!kSanitized) cap(RLIMIT_AS, std::stoull(argv[4]));
+  if (!kSanitized) cap(RLIMIT_AS, mapped_bytes() + std::stoull(argv[4]));
   cap(RLIMIT_CPU, std::stoull(argv[5]));
   try {
     *rc = analyse(argv[2], argv[3]);

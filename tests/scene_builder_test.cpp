@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/shading/shader_instance.h"
+
 #include <filesystem>
 #include <fstream>
 
@@ -117,8 +119,11 @@ TEST(SceneBuilder, LightsAndIlluminate) {
   ASSERT_TRUE(r.ok());
   const Scene& s = *r.frames[0];
   ASSERT_EQ(s.lights.size(), 2u);
-  EXPECT_EQ(s.lights[0].from, Vec3(1, 2, 3));
-  EXPECT_EQ(s.lights[0].color, Color(4.0f));
+  ASSERT_TRUE(s.lights[0].vm && s.lights[1].vm);  // the shipped pointlight.sl, distantlight.sl
+  EXPECT_EQ(s.lights[0].vm->name(), "pointlight");
+  EXPECT_EQ(s.lights[0].vm->camera_from_shader[3], DVec4(1, 2, 3, 1));  // "shader" space
+  ASSERT_NE(s.lights[0].vm->value_of("intensity"), nullptr);
+  EXPECT_EQ(s.lights[0].vm->value_of("intensity")->f, std::vector<float>{4.0f});
   EXPECT_EQ(s.primitives[0].attrs->lights, std::vector<int>{1});
   EXPECT_EQ(s.primitives[1].attrs->lights, std::vector<int>{0});
 }

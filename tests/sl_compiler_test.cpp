@@ -103,7 +103,7 @@ TEST(SlCompiler, ShippedShadersCompileWithTheirTypes) {
     EXPECT_EQ(r.program->name, e.path().stem().string());
     ++n;
   }
-  EXPECT_EQ(n, 13);
+  EXPECT_EQ(n, 15);  // RISpec Appendix A (13), defaultsurface, null
 }
 
 }  // namespace

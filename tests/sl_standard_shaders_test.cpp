@@ -1,5 +1,6 @@
-// The shipped shaders/*.sl (RISpec Appendix A) on the VM give the same pixels as the
-// built-in C++ shaders, within 1e-4, for every standard surface under every standard light.
+// The shipped standard shaders (shaders/*.sl, RISpec Appendix A, embedded in the binaries):
+// plastic's highlight against its analytic profile; a scene of every standard surface under
+// every standard light; parameters of the wrong size.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -41,26 +42,50 @@ std::vector<float> render(const std::string& text) {
   return render_frame(*r.frames[0], settings).image.rgba();
 }
 
-TEST(StandardShaders, VmMatchesBuiltIns) {
-  const std::vector<float> builtin = render(kScene);
-  const std::string vm_scene =
-      std::string("Option \"searchpath\" \"shader\" \"") + REYES_SHADER_DIR + "\"\n" + kScene;
-  const std::vector<float> vm = render(vm_scene);
-  ASSERT_EQ(builtin.size(), vm.size());
-  ASSERT_FALSE(vm.empty());
-  double worst = 0, sum = 0;
-  for (size_t i = 0; i < vm.size(); ++i) {
-    worst = std::max(worst, static_cast<double>(std::fabs(vm[i] - builtin[i])));
-    sum += builtin[i];
-  }
-  EXPECT_GT(sum, 100.0);  // the scene is lit: the comparison means something
-  EXPECT_LT(worst, 1e-4);
-  RecordProperty("worst_difference", std::to_string(worst));
-  std::printf("worst pixel difference VM vs built-in: %.3g\n", worst);
+// plastic's highlight against its analytic profile: an orthographic view of a unit sphere
+// lit along the view direction, so at the point seen at screen radius r, N.L = N.H =
+// sqrt(1 - r^2) and Ci = Kd N.L + Ks (N.H)^(1/(roughness/8)), the exponent PRMan, BMRT,
+// Aqsis and Pixie use (the spec's text says 1/roughness, which would be 10, not 80, here).
+TEST(StandardShaders, PlasticHighlightProfileIsAnalytic) {
+  const int W = 64;
+  const std::vector<float> px = render(R"(
+Format 64 64 1
+Projection "orthographic"
+ScreenWindow -1 1 -1 1
+PixelSamples 1 1
+PixelFilter "box" 1 1
+Hider "hidden" "jitter" [0]
+ShadingRate 0.05
+WorldBegin
+LightSource "distantlight" 1 "from" [0 0 0] "to" [0 0 1]
+Surface "plastic" "Ka" 0 "Kd" 0.5 "Ks" 0.5 "roughness" 0.1
+Translate 0 0 3
+Sphere 1 -1 1 360
+WorldEnd
+)");
+  ASSERT_EQ(px.size(), size_t(W * W * 4));
+  double worst = 0, worst_literal = 0;
+  int n = 0;
+  for (int y = 0; y < W; ++y)
+    for (int x = 0; x < W; ++x) {
+      const double sx = -1 + (x + 0.5) * 2.0 / W, sy = 1 - (y + 0.5) * 2.0 / W;
+      const double r2 = sx * sx + sy * sy;
+      if (r2 > 0.8) continue;  // away from the silhouette
+      const double c = std::sqrt(1 - r2);
+      const double want = 0.5 * c + 0.5 * std::pow(c, 80.0);
+      const double literal = 0.5 * c + 0.5 * std::pow(c, 10.0);
+      worst = std::max(worst, std::fabs(px[(y * W + x) * 4] - want));
+      worst_literal = std::max(worst_literal, std::fabs(px[(y * W + x) * 4] - literal));
+      ++n;
+    }
+  EXPECT_GT(n, 1500);
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_GT(worst_literal, 0.1);  // the spec's literal exponent is far from what we render
+  std::printf("plastic highlight: worst |pixel - analytic| %.3g over %d pixels\n", worst, n);
 }
 
-// The shipped shaders really run on the VM (not the built-ins) when on the search path.
-TEST(StandardShaders, SearchPathSelectsTheVm) {
+// A value of the wrong size for a parameter keeps its default and says so.
+TEST(StandardShaders, WrongSizedParameterWarns) {
   const std::string scene = std::string("Option \"searchpath\" \"shader\" \"") + REYES_SHADER_DIR +
                             "\"\n" + std::string(kScene).replace(std::string(kScene).find("\"matte\" \"Kd\" 0.9"), 16, "\"matte\" \"Kd\" [1 2]");
   Diagnostics diag;

@@ -106,14 +106,19 @@ bool pack_shaders(const std::filesystem::path& root, const std::vector<ShaderRef
   for (const ShaderRef& s : shaders) {
     if (!done.insert(s.name).second) continue;
     ShaderLibrary::Lookup found = ShaderLibrary::find(s.name, {}, shader_search_dirs(s.path, s.folder));
-    if (found.path.empty()) continue;  // a built-in, or missing: the scene builder says which
-    sl::PreprocessInput in;
-    in.path = std::filesystem::weakly_canonical(found.path).string();
-    for (const auto& d : shader_search_dirs(s.path, s.folder)) in.include_dirs.push_back(d.string());
-    sl::PreprocessResult pp = sl::preprocess(in);
-    if (!pp.ok) {
-      if (error) *error = pp.errors.empty() ? in.path + ": cannot preprocess" : pp.errors[0];
-      return false;
+    if (!found.found()) continue;  // missing: the scene builder says so, the same everywhere
+    sl::PreprocessResult pp;
+    if (found.embedded) {
+      pp.text = found.embedded;  // shipped: packed too, so every worker runs the same text
+    } else {
+      sl::PreprocessInput in;
+      in.path = std::filesystem::weakly_canonical(found.path).string();
+      for (const auto& d : shader_search_dirs(s.path, s.folder)) in.include_dirs.push_back(d.string());
+      pp = sl::preprocess(in);
+      if (!pp.ok) {
+        if (error) *error = pp.errors.empty() ? in.path + ": cannot preprocess" : pp.errors[0];
+        return false;
+      }
     }
     total += static_cast<long long>(pp.text.size());
     if (total > max_total_bytes) {

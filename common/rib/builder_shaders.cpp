@@ -1,6 +1,6 @@
-// Shader requests: Surface, Displacement, LightSource, and Option "searchpath" "shader".
-// A name found as NAME.sl on the search path (or in the folder of the RIB file) runs on the
-// shading-language VM; otherwise the built-in shaders answer for the standard names.
+// Shader requests: Surface, Displacement, LightSource, Atmosphere, Interior, Exterior,
+// Imager, and Option "searchpath" "shader". Every shader runs on the shading-language VM:
+// NAME.sl from the search path, the folder of the RIB file, or the shipped shaders.
 #include <algorithm>
 
 #include "common/rib/scene_builder.h"
@@ -69,7 +69,7 @@ std::shared_ptr<const ShaderInstance> SceneBuilder::find_shader(const std::strin
                                                                 const RibRequest& req) {
   const std::vector<fs::path> dirs = shader_dirs();
   ShaderLibrary::Lookup found = ShaderLibrary::find(name, root_dir_, dirs);
-  if (found.path.empty()) return nullptr;
+  if (!found.found()) return nullptr;
   auto compiled = shaders_->load(found, dirs);
   for (const sl::SlMessage& m : compiled->messages)
     if (!m.error) diag_.warn_once("sl/" + m.text, m.text);
@@ -88,22 +88,23 @@ std::shared_ptr<const ShaderInstance> SceneBuilder::find_shader(const std::strin
 void SceneBuilder::Surface(const RibRequest& req) {
   std::string name = take_string(req, 0, "surface shader name");
   ParamList p = ParamList::parse(req, 1, st_->decls);
-  std::shared_ptr<const SurfaceShader> shader;
-  if (auto inst = find_shader(name, static_cast<int>(sl::ShaderKind::Surface), p, req))
-    shader = make_vm_surface(std::move(inst));
-  else
-    shader = make_standard_surface(name, p);
-  if (!shader) {
-    const std::string dirs = searched(shader_dirs());
-    diag_.warn_once("surface/" + name,
-                    req.loc.str() + ": surface shader \"" + name + "\" not found (looked for " + name +
-                        ".sl in " + dirs + "; built in: constant, matte, metal, shinymetal, plastic, "
-                        "paintedplastic, defaultsurface, null); using defaultsurface");
-    shader = make_standard_surface("defaultsurface", ParamList());
-  } else {
-    p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  auto inst = find_shader(name, static_cast<int>(sl::ShaderKind::Surface), p, req);
+  if (!inst) {
+    diag_.warn_once("surface/" + name, req.loc.str() + ": surface shader \"" + name + "\" not found (looked for " +
+                                           name + ".sl in " + searched(shader_dirs()) +
+                                           " and the shipped shaders); using defaultsurface");
+    st_->mut_attrs().surface = default_surface();
+    return;
   }
-  st_->mut_attrs().surface = std::move(shader);
+  p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  st_->mut_attrs().surface = make_vm_surface(std::move(inst));
+}
+
+std::shared_ptr<const SurfaceShader> SceneBuilder::default_surface() {
+  ShaderLibrary::Lookup found = ShaderLibrary::find("defaultsurface", {}, {});
+  auto compiled = shaders_->load(found, {});
+  if (!compiled->program) throw std::logic_error("the shipped defaultsurface does not compile");
+  return make_vm_surface(make_shader_instance(compiled->program, ParamList(), Mat4(1.0), SourceLoc{}, {}));
 }
 
 void SceneBuilder::Displacement(const RibRequest& req) {
@@ -163,60 +164,19 @@ void SceneBuilder::LightSource(const RibRequest& req) {
   ParamList p = ParamList::parse(req, 2, st_->decls);
   LightShader L;
   L.name = name;
-  bool known = true;
-  if (auto inst = find_shader(name, static_cast<int>(sl::ShaderKind::Light), p, req)) {
-    L.vm = std::move(inst);
-  } else {
-    builtin_light(L, p, req, known);
-  }
+  L.vm = find_shader(name, static_cast<int>(sl::ShaderKind::Light), p, req);
   int index = -1;
-  if (known) {
+  if (L.vm) {
     index = static_cast<int>(st_->lights.size());
     st_->lights.push_back(L);
     p.report_unused(diag_, req.loc, req.name + " \"" + name + "\"");
+  } else {
+    diag_.warn_once("light/" + name, req.loc.str() + ": light shader \"" + name + "\" not found (looked for " +
+                                         name + ".sl in " + searched(shader_dirs()) +
+                                         " and the shipped shaders); light ignored");
   }
   st_->light_handles[handle] = index;
   if (index >= 0) st_->mut_attrs().lights.push_back(index);
-}
-
-void SceneBuilder::builtin_light(LightShader& L, const ParamList& p, const RibRequest& req, bool& known) {
-  const Mat4& m = st_->top().ctm;
-  const std::string& name = L.name;
-  float intensity = p.get_float("intensity", 1.0f);
-  reyes::Color lc = p.get_color("lightcolor", reyes::Color(1.0f));
-  L.color = intensity * lc;
-  if (name == "ambientlight") {
-    L.kind = LightKind::Ambient;
-  } else if (name == "distantlight") {
-    L.kind = LightKind::Distant;
-    DVec3 from = transform_point(m, p.get_point("from", DVec3(0.0)));
-    DVec3 to = transform_point(m, p.get_point("to", DVec3(0, 0, 1)));
-    DVec3 d = to - from;
-    if (glm::length(d) == 0.0) throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
-    L.axis = Vec3(glm::normalize(d));
-  } else if (name == "pointlight") {
-    L.kind = LightKind::Point;
-    L.from = Vec3(transform_point(m, p.get_point("from", DVec3(0.0))));
-  } else if (name == "spotlight") {
-    L.kind = LightKind::Spot;
-    DVec3 from = transform_point(m, p.get_point("from", DVec3(0.0)));
-    DVec3 to = transform_point(m, p.get_point("to", DVec3(0, 0, 1)));
-    if (glm::length(to - from) == 0.0) throw SceneError(req.loc, req.name, "\"from\" equals \"to\"");
-    L.from = Vec3(from);
-    L.axis = Vec3(glm::normalize(to - from));
-    float cone = p.get_float("coneangle", static_cast<float>(radians(30.0)));
-    float delta = p.get_float("conedeltaangle", static_cast<float>(radians(5.0)));
-    L.cos_outside = std::cos(cone);
-    L.cos_inside = std::cos(std::max(0.0f, cone - delta));
-    L.beam_distribution = p.get_float("beamdistribution", 2.0f);
-  } else {
-    known = false;
-    const std::string dirs = searched(shader_dirs());
-    diag_.warn_once("light/" + name, req.loc.str() + ": light shader \"" + name + "\" not found (looked for " +
-                                         name + ".sl in " + dirs +
-                                         "; built in: ambientlight, distantlight, pointlight, "
-                                         "spotlight); light ignored");
-  }
 }
 
 }  // namespace reyes

@@ -55,7 +55,7 @@ SceneBuilder::SceneBuilder(std::filesystem::path root_dir, Diagnostics& diag)
       shaders_(std::make_unique<ShaderLibrary>()) {
   State::GraphicsState gs;
   gs.attrs = std::make_shared<Attributes>();
-  gs.attrs->surface = make_standard_surface("defaultsurface", ParamList());
+  gs.attrs->surface = default_surface();
   gs.attrs->ubasis = gs.attrs->vbasis = *standard_basis("bezier");
   st_->stack.push_back(gs);
   std::error_code ec;

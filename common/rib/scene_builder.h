@@ -16,6 +16,7 @@
 namespace reyes {
 
 class ShaderLibrary;
+class SurfaceShader;
 struct ShaderInstance;
 
 enum class ErrorPolicy { Abort, Print, Ignore };
@@ -142,7 +143,7 @@ class SceneBuilder : public RibTarget {
                                                     const ParamList& params, const RibRequest& req);
   std::vector<std::filesystem::path> shader_dirs() const;
   void set_search_path(const ParamList& p, const RibRequest& req);
-  void builtin_light(LightShader& L, const ParamList& p, const RibRequest& req, bool& known);
+  std::shared_ptr<const SurfaceShader> default_surface();
 
   std::unique_ptr<State> st_;
   std::filesystem::path root_dir_;

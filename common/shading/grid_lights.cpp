@@ -10,13 +10,6 @@ namespace reyes {
 
 namespace {
 
-// A built-in light (light.cpp) over the grid.
-void builtin_light(const LightShader& light, const float* const P[3], bool varying, int n, LightResult& out) {
-  illuminate(light, P, varying, n, out.L, out.Cl);
-  for (auto& c : out.Ol) c.assign(n, 1.0f);
-  out.ambient = light.kind == LightKind::Ambient;
-}
-
 void read_global(const ShaderRun& run, const char* name, int n, float sign, std::vector<float> (&dst)[3]) {
   const int r = run.global(name);
   for (int c = 0; c < 3; ++c) {
@@ -70,8 +63,10 @@ void GridLights::evaluate(const ShadingEnv& surface_env, const float* const P[3]
     out.categories = light.categories;
     out.nondiffuse = light.nondiffuse;
     out.nonspecular = light.nonspecular;
-    if (!light.vm) {
-      builtin_light(light, P, varying, n, out);
+    if (!light.vm) {  // not made by a LightSource: lights nothing
+      for (auto* arr : {&out.L, &out.Cl, &out.Ol})
+        for (auto& c : *arr) c.assign(n, 0.0f);
+      out.ambient = true;
       continue;
     }
     auto owned = std::make_unique<ShadingEnv>(surface_env);

@@ -1,7 +1,7 @@
 #pragma once
 // The lights of one grid, evaluated once per shading position and kept for every
 // lighting call of the surface shader (ambient, diffuse, specular, phong, illuminance).
-// Built-in lights run as C++; shading-language lights run on the VM.
+// Each light shader runs on the VM over the whole grid.
 #include <memory>
 #include <string>
 #include <vector>

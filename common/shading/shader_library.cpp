@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "common/core/sha256.h"
+#include "common/shading/embedded_shaders.h"
 
 namespace reyes {
 
@@ -55,22 +56,25 @@ ShaderLibrary::Lookup ShaderLibrary::find(const std::string& name, const fs::pat
     return {};
   const std::string file = name + ".sl";
   fs::path bundled = scene_root / kBundledShaderDir / file;
-  if (!scene_root.empty() && is_file(bundled)) return {bundled, true};
+  if (!scene_root.empty() && is_file(bundled)) return {bundled, true, nullptr, name};
   for (const fs::path& d : dirs)
-    if (is_file(d / file)) return {d / file, false};
+    if (is_file(d / file)) return {d / file, false, nullptr, name};
+  if (const char* text = embedded_shader(name)) return {{}, false, text, name};
   return {};
 }
 
 std::shared_ptr<const sl::CompileResult> ShaderLibrary::load(const Lookup& found,
                                                              const std::vector<fs::path>& dirs) {
-  auto text = read_text(found.path);
+  auto text = found.embedded ? std::optional<std::string>(found.embedded) : read_text(found.path);
   if (!text) {
     auto r = std::make_shared<sl::CompileResult>();
     r->messages.push_back({true, found.path.string() + ": cannot read"});
     return r;
   }
   // The key covers the text and, for sources with includes, the folders they come from.
-  std::string key = sha256_hex(*text) + (found.preprocessed ? "|pp" : "|" + found.path.string());
+  std::string key = sha256_hex(*text) + (found.embedded       ? "|shipped"
+                                         : found.preprocessed ? "|pp"
+                                                              : "|" + found.path.string());
   for (const fs::path& d : dirs) key += "|" + d.string();
   {
     std::lock_guard<std::mutex> lock(mu_);
@@ -80,8 +84,9 @@ std::shared_ptr<const sl::CompileResult> ShaderLibrary::load(const Lookup& found
   std::vector<std::string> inc;
   for (const fs::path& d : dirs) inc.push_back(d.string());
   auto r = std::make_shared<sl::CompileResult>(
-      found.preprocessed ? sl::compile_text(*text, found.path.string())
-                         : sl::compile_file(found.path.string(), inc));
+      found.embedded       ? sl::compile_text(*text, "shaders/" + found.name + ".sl")
+      : found.preprocessed ? sl::compile_text(*text, found.path.string())
+                           : sl::compile_file(found.path.string(), inc));
   std::lock_guard<std::mutex> lock(mu_);
   return by_hash_.emplace(key, r).first->second;
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Finds and compiles the shaders a scene names. A name is looked up as NAME.sl in a farm
-// bundle's ready-preprocessed shaders (BUNDLED_SHADER_DIR under the scene folder, written
-// by the bundle packer), then in the given folders in order. Sources are compiled on first
+// bundle's ready-preprocessed shaders (kBundledShaderDir under the scene folder, written
+// by the bundle packer), then in the given folders in order, then among the shipped
+// shaders the binary carries. Sources are compiled on first
 // use and kept by the hash of their text, so each source compiles once per library.
 #include <filesystem>
 #include <map>
@@ -31,10 +32,14 @@ std::vector<std::filesystem::path> shader_search_dirs(const std::vector<std::str
 class ShaderLibrary {
  public:
   struct Lookup {
-    std::filesystem::path path;  // empty: not found
-    bool preprocessed = false;   // a bundled shader: compile without the preprocessor
+    std::filesystem::path path;      // the file found
+    bool preprocessed = false;       // a bundled shader: compile without the preprocessor
+    const char* embedded = nullptr;  // else a shipped shader compiled into the binary
+    std::string name;
+    bool found() const { return !path.empty() || embedded; }
   };
-  // Finds NAME.sl for `name` (bundled first, then `dirs`).
+  // Finds NAME.sl for `name`: bundled first, then in `dirs`, then the shipped shaders
+  // embedded in the binary (embedded_shaders.h).
   static Lookup find(const std::string& name, const std::filesystem::path& scene_root,
                      const std::vector<std::filesystem::path>& dirs);
 

@@ -11,7 +11,6 @@
 
 namespace reyes {
 
-class ParamList;
 class Camera;
 struct ShadingScratch;
 
@@ -35,11 +34,5 @@ class SurfaceShader {
   // Grid inputs: P, N, Ng, Cs, Os, s, t (camera space). Outputs: Ci, Oi.
   virtual void shade(Grid& grid, const ShadeContext& ctx) const = 0;
 };
-
-// The RenderMan standard surfaces (RISpec Appendix A) built in: constant, matte, metal,
-// shinymetal, plastic, paintedplastic, defaultsurface, null. Returns nullptr for other
-// names. Reads its parameters from `params` (and marks them used).
-std::shared_ptr<const SurfaceShader> make_standard_surface(const std::string& name,
-                                                           const ParamList& params);
 
 }  // namespace reyes
