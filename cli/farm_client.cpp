@@ -42,6 +42,7 @@ JobView view_of(const v1::JobStatus& s) {
   v.workers_busy = s.workers_busy();
   v.elapsed = s.elapsed_seconds();
   v.grids_shaded_again = s.grids_shaded_again();
+  v.warnings.assign(s.warnings().begin(), s.warnings().end());
   for (const auto& f : s.frames()) {
     FrameView fv;
     fv.frame = f.frame();

@@ -28,6 +28,7 @@ struct JobView {
   int priority = 0, workers_busy = 0;
   double elapsed = 0;
   long long grids_shaded_again = 0;
+  std::vector<std::string> warnings;  // the scene's, each once
   std::vector<FrameView> frames;
   bool finished() const { return state == "done" || state == "failed" || state == "cancelled"; }
 };

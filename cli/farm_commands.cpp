@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <string>
 #include <thread>
 
 #include "cli/farm_client.h"
@@ -23,6 +25,8 @@ namespace {
 class JobProgress {
  public:
   explicit JobProgress(bool enabled) : enabled_(enabled && stream_is_terminal(stderr)) {}
+  // Forgets the lines drawn so far: the next update draws below what was printed since.
+  void clear() { lines_ = 0; }
   void update(const JobView& v) {
     if (!enabled_) return;
     auto now = std::chrono::steady_clock::now();
@@ -112,8 +116,17 @@ int wait_and_report(FarmClient& client, const std::string& job_id, bool progress
                     JobView* final_view) {
   JobProgress bar(progress);
   std::string err;
-  if (!client.watch(
-          job_id, [&](const JobView& v) { bar.update(v); }, final_view, &err)) {
+  std::set<std::string> shown;
+  auto on_update = [&](const JobView& v) {
+    // The scene's warnings, each once, above the progress lines (-q: none).
+    for (const std::string& w : v.warnings) {
+      if (!progress || !shown.insert(w).second) continue;
+      bar.clear();
+      std::fprintf(stderr, "warning: %s\n", w.c_str());
+    }
+    bar.update(v);
+  };
+  if (!client.watch(job_id, on_update, final_view, &err)) {
     std::fprintf(stderr, "error: %s\n", err.c_str());
     return 1;
   }
@@ -170,9 +183,12 @@ static void print_json(const JobView& j) {
   };
   std::printf(
       "{\"id\":\"%s\",\"name\":\"%s\",\"state\":\"%s\",\"priority\":%d,\"error\":\"%s\","
-      "\"elapsed\":%.3f,\"workers_busy\":%d,\"grids_shaded_again\":%lld,\"frames\":[",
+      "\"elapsed\":%.3f,\"workers_busy\":%d,\"grids_shaded_again\":%lld,\"warnings\":[",
       j.id.c_str(), esc(j.name).c_str(), j.state.c_str(), j.priority, esc(j.error).c_str(),
       j.elapsed, j.workers_busy, j.grids_shaded_again);
+  for (size_t i = 0; i < j.warnings.size(); ++i)
+    std::printf("%s\"%s\"", i ? "," : "", esc(j.warnings[i]).c_str());
+  std::printf("],\"frames\":[");
   for (size_t i = 0; i < j.frames.size(); ++i) {
     const auto& f = j.frames[i];
     std::printf("%s{\"frame\":%d,\"done\":%d,\"total\":%d,\"written\":%s}", i ? "," : "", f.frame,
@@ -212,6 +228,8 @@ int run_status(const FarmEndpoint& coordinator, const std::string& job, bool jso
     std::printf("%s  %-9s  pri %d  %d/%d buckets  %zu frames  %.1fs  %s%s%s\n", j.id.c_str(),
                 j.state.c_str(), j.priority, done, total, j.frames.size(), j.elapsed,
                 j.name.c_str(), j.error.empty() ? "" : "  error: ", j.error.c_str());
+    if (!job.empty())
+      for (const std::string& w : j.warnings) std::printf("  warning: %s\n", w.c_str());
   }
   return 0;
 }

@@ -121,6 +121,8 @@ void Coordinator::restore_job(const JobStore::StoredJob& stored) {
   }
   manager_->restore(checked, std::move(a->frames),
                     finished ? "" : without_data_dir(a->error, cfg_.data_dir));
+  for (std::string& w : a->warnings) w = without_data_dir(w, cfg_.data_dir);
+  manager_->set_warnings(stored.job.id, std::move(a->warnings));
   if (!finished) spdlog::info("event=job_resumed job={}", stored.job.id);
 }
 

@@ -94,6 +94,7 @@ void to_proto(const JobRec& j, int workers_busy, double now, v1::JobStatus* out)
   out->set_workers_busy(workers_busy);
   out->set_elapsed_seconds((job_finished(j.state) ? j.finished : now) - j.started);
   out->set_grids_shaded_again(j.grids_shaded_again);
+  for (const std::string& w : j.warnings) out->add_warnings(w);
   for (const auto& f : j.frames) {
     auto* fp = out->add_frames();
     fp->set_frame(f.spec.number);
@@ -213,6 +214,8 @@ Status FarmServiceImpl::SubmitJob(grpc::ServerContext* ctx, const v1::SubmitJobR
                   "bad output name \"" + req->output_override() + "\"");
   std::string id = jobs_->submit(name, req->priority(), m, req->bucket_size(), std::move(a.frames),
                                  a.error, override_name);
+  for (std::string& w : a.warnings) w = without_data_dir(w, cfg_->data_dir);
+  jobs_->set_warnings(id, std::move(a.warnings));
   spdlog::info("event=job_submitted job={} name=\"{}\" scene_error={}", id, log_escape(name),
                !a.error.empty());
   resp->set_job_id(id);

@@ -110,6 +110,11 @@ bool get_line(const std::string& line, SceneAnalysis* a) {
     std::string e;
     return (in >> e) && unescape(e, &a->error);
   }
+  if (kind == "warning") {
+    std::string e;
+    a->warnings.emplace_back();
+    return (in >> e) && unescape(e, &a->warnings.back());
+  }
   if (kind == "frame") {
     a->frames.emplace_back();
     return get_frame(in, &a->frames.back());
@@ -130,6 +135,7 @@ std::string encode_analysis(const SceneAnalysis& a) {
   std::ostringstream o;
   o << kMagic << '\n';
   if (!a.error.empty()) o << "error " << escape(a.error) << '\n';
+  for (const std::string& w : a.warnings) o << "warning " << escape(w) << '\n';
   for (const FrameSpec& f : a.frames) put_frame(o, f);
   o << "end\n";
   return o.str();

@@ -207,6 +207,14 @@ std::vector<JobRec> JobManager::jobs() const {
   return jobs_;
 }
 
+void JobManager::set_warnings(const std::string& job_id, std::vector<std::string> warnings) {
+  std::lock_guard lock(mu_);
+  if (JobRec* j = find_locked(job_id)) {
+    j->warnings = std::move(warnings);
+    touch_locked();
+  }
+}
+
 int JobManager::workers_busy(const std::string& job_id) const {
   std::lock_guard lock(mu_);
   std::set<std::string> w;

@@ -72,6 +72,8 @@ class JobManager {
                    bool scene_error, const std::string& message);
   // Fails a job for the coordinator's own reasons (e.g. its frame cannot be written).
   void fail_job(const std::string& job_id, const std::string& error);
+  // The scene's warnings, for clients to show (from the analysis, at submission or restore).
+  void set_warnings(const std::string& job_id, std::vector<std::string> warnings);
   void frame_written(const std::string& job_id, int frame, const std::vector<std::string>& outputs);
 
   // Expires leases and forgets silent workers; returns the number of leases expired.

@@ -53,6 +53,7 @@ struct JobRec {
   long long seq = 0;  // submission order
   JobState state = JobState::Queued;
   std::string error;
+  std::vector<std::string> warnings;  // the scene's, from its analysis (shown to clients)
   Manifest manifest;
   int bucket_size = 0;          // 0: the scene's
   std::string output_override;  // first Display's file name, when the client chose one

@@ -17,13 +17,17 @@ SceneAnalysis analyze_bundle(const Manifest& manifest, const BlobStore& blobs,
   Diagnostics diag;
   diag.set_quiet(true);
   BuildResult built = load_rib_file(work_dir / manifest.scene, diag);
+  // Locations name the file inside the bundle, not the coordinator's folder.
+  const std::string prefix = (work_dir / "").string();
+  auto in_bundle = [&](std::string m) {
+    for (size_t at; (at = m.find(prefix)) != std::string::npos;) m.erase(at, prefix.size());
+    return m;
+  };
+  for (const std::string& w : diag.warnings()) out.warnings.push_back(in_bundle(w));
   if (!built.ok()) {
     for (const auto& e : built.errors) {
-      // Locations name the file inside the bundle, not the coordinator's folder.
-      std::string m = e;
-      std::string prefix = (work_dir / "").string();
-      if (m.rfind(prefix, 0) == 0) m = m.substr(prefix.size());
-      out.error += (out.error.empty() ? "" : "\n") + m;
+      if (!out.error.empty()) out.error += '\n';
+      out.error += in_bundle(e);
     }
     return out;
   }

@@ -380,6 +380,48 @@ def test_bad_scene_fails_with_the_parse_error(root, ref):
     assert "bad.rib:2" in r.stderr and "syntax error" in r.stderr, r.stderr
 
 
+def test_scene_warnings_reach_the_client(root, ref):
+    """A scene's warnings (a shader not found, a shader calling texture()) reach the user on
+    every farm path, once each, with file:line; -q silences them; status keeps them."""
+    scene_dir = os.path.join(root, "scene")
+    os.makedirs(scene_dir)
+    with open(os.path.join(scene_dir, "tex.sl"), "w") as f:
+        f.write('surface tex() { Oi = 1; Ci = color texture("map.tx", s, t); }\n')
+    scene = os.path.join(scene_dir, "warn.rib")
+    with open(scene, "w") as f:
+        f.write('Format 32 32 1\nDisplay "warn.tif" "file" "rgb"\nWorldBegin\n'
+                'Surface "nosuchshader"\nSphere 1 -1 1 360\nSurface "tex"\nTranslate 0 0 3\n'
+                'Sphere 1 -1 1 360\nWorldEnd\n')
+    wants = ['warn.rib:4: surface shader "nosuchshader" not found', 'calls texture()']
+
+    def check_once(stderr, what):
+        for w in wants:
+            assert stderr.count(w) == 1, f"{what}: {w!r} shown {stderr.count(w)} times:\n{stderr}"
+
+    emb = os.path.join(root, "embedded")
+    os.makedirs(emb)
+    reyes = os.path.join(BIN, "reyes")
+    r = subprocess.run([reyes, "render", scene, "-o", "w.tif"], cwd=emb, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    check_once(r.stderr, "reyes render (embedded farm)")
+    r = subprocess.run([reyes, "render", scene, "-q", "-o", "w.tif"], cwd=emb, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0 and "warning" not in r.stderr, r.stderr
+    farm = Farm(root)
+    farm.start_coordinator()
+    farm.start_worker("a")
+    out = os.path.join(root, "out")
+    os.makedirs(out)
+    r = farm.reyes("submit", scene, "--wait", "-o", "w.tif", cwd=out, timeout=300)
+    check_once(r.stderr, "reyes submit --wait")
+    job = farm.reyes("submit", scene).stdout.strip()
+    status = farm.reyes("status", job).stdout
+    check_once(status, "reyes status JOB")
+    js = json.loads(farm.reyes("status", job, "--json").stdout)
+    assert any("nosuchshader" in w for w in js["warnings"]), js
+
+
 def test_motion_blur_and_dof_same_bytes_on_the_farm(root, ref):
     scene = os.path.join(SCENES, "farm", "motion.rib")
     local = os.path.join(root, "local")
