@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "common/shading/noise.h"
+#include "common/shading/shadeops.h"
+#include "common/sl/builtins.h"
 #include "tests/sl/sl_test_util.h"
 
 namespace reyes::test {
@@ -309,6 +311,13 @@ TEST(SlVm, RandomIsDeterministicPerPointAndSeed) {
   }
   EXPECT_GT(differ, a.grid().n() / 2);
   EXPECT_NE(a.get("Ci", 0), a.get("Ci", 1));
+}
+
+// Every overload of the library's table has its implementation registered.
+TEST(SlVm, EveryBuiltinHasAShadeop) {
+  for (size_t i = 0; i < sl::builtins().size(); ++i)
+    EXPECT_NE(shadeops::find(static_cast<int>(i)), nullptr) << sl::builtins()[i].name << " ("
+                                                            << sl::builtins()[i].impl << ")";
 }
 
 }  // namespace

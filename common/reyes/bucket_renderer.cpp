@@ -4,13 +4,13 @@
 #include <cmath>
 
 #include "common/reyes/dice.h"
-#include "common/shading/shading_scratch.h"
-#include "common/shading/vm_shaders.h"
 #include "common/reyes/pixel_filter.h"
 #include "common/reyes/resolve.h"
 #include "common/reyes/sample_buffer.h"
 #include "common/reyes/shade.h"
 #include "common/reyes/tess_decision.h"
+#include "common/shading/shading_scratch.h"
+#include "common/shading/vm_shaders.h"
 
 namespace reyes {
 

@@ -5,9 +5,8 @@
 
 #include "common/core/sample_hash.h"
 #include "common/shading/shading_scratch.h"
-#include "common/shading/vm_shaders.h"
-
 #include "common/shading/surface_shader.h"
+#include "common/shading/vm_shaders.h"
 
 namespace reyes {
 

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Library calls whose results are defaults until the texture layer and ray tracing land.
-void warn_placeholders(Diagnostics& diag, const sl::Program& p, const SourceLoc& loc) {
+void warn_unavailable_calls(Diagnostics& diag, const sl::Program& p, const SourceLoc& loc) {
   static constexpr const char* kNames[] = {"texture", "environment", "shadow", "bump", "trace", "bake"};
   for (const sl::Block& b : p.blocks)
     for (const sl::Instr& i : b.code) {
@@ -29,7 +29,7 @@ void warn_placeholders(Diagnostics& diag, const sl::Program& p, const SourceLoc&
                                : n == "bake" ? "baking is not supported; nothing is written"
                                : n == "shadow" ? "maps are not read yet; it returns 0 (no occlusion)"
                                                : "maps are not read yet; it returns 0";
-      diag.warn_once("shader-placeholder/" + p.name + "/" + n,
+      diag.warn_once("shader-unavailable/" + p.name + "/" + n,
                      loc.str() + ": shader \"" + p.name + "\" (" + p.where(i.at) + ") calls " + n +
                          "(): " + what);
     }
@@ -80,7 +80,7 @@ std::shared_ptr<const ShaderInstance> SceneBuilder::find_shader(const std::strin
     throw SceneError(req.loc, req.name, found.path.string() + " is a " + sl::shader_kind_name(prog.kind) +
                                             " shader, not a " +
                                             sl::shader_kind_name(static_cast<sl::ShaderKind>(kind)) + " shader");
-  warn_placeholders(diag_, prog, req.loc);
+  warn_unavailable_calls(diag_, prog, req.loc);
   auto warn = [&](const std::string& w) { diag_.warn_once("shader-param/" + w, w); };
   return make_shader_instance(compiled->program, params, st_->top().ctm, req.loc, warn);
 }

@@ -315,7 +315,6 @@ void op_refract(ShaderRun& r, const Instr& i) {
 // fresnel(I, N, eta, Kr, Kt [, R, T]) as the RISpec defines it.
 void op_fresnel(ShaderRun& r, const Instr& i) {
   const bool dirs = i.args.size() >= 7;
-  each(r, i.args[3], [&](int) {});
   const int L = r.lanes(i.args[3]);
   for (int k = 0; k < L; ++k) {
     Vec3 in = glm::normalize(load3(r, i.args[0], k)), n = glm::normalize(load3(r, i.args[1], k));

@@ -106,7 +106,6 @@ std::shared_ptr<const ShaderInstance> make_shader_instance(
       }
       v.f.assign(given->nums.begin(), given->nums.end());
       for (int e = 0; e < elems; ++e) to_camera(p.type.base, m, v.f.data() + e * per);
-      // Registers are component-major per element: reorder element-major input the same way.
     }
     inst->values.push_back(std::move(v));
   }

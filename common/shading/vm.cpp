@@ -349,7 +349,8 @@ void ShaderRun::exec(const Instr& i) {
     case Op::SpaceCast: space_cast(*this, i); break;
     case Op::Call: {
       OpFn f = find(i.impl);
-      if (!f) throw ShaderError(where(i.at) + ": " + sl::builtins()[i.impl].name + "() is not implemented");
+      if (!f)  // the builtin table names an implementation the registry lacks: a build defect
+        throw ShaderError(where(i.at) + ": " + sl::builtins()[i.impl].name + "() has no shadeop in this build");
       f(*this, i);
       break;
     }

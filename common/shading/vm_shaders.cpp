@@ -1,5 +1,7 @@
 #include "common/shading/vm_shaders.h"
 
+#include <optional>
+
 #include "common/shading/grid_binding.h"
 #include "common/shading/grid_lights.h"
 #include "common/shading/shading_scratch.h"
@@ -14,8 +16,8 @@ class VmSurface : public SurfaceShader {
   const std::string& name() const override { return inst_->name(); }
 
   void shade(Grid& g, const ShadeContext& ctx) const override {
-    ShadingScratch local;
-    ShadingScratch& sc = ctx.scratch ? *ctx.scratch : local;
+    std::optional<ShadingScratch> local;  // only for callers without the bucket's scratch
+    ShadingScratch& sc = ctx.scratch ? *ctx.scratch : local.emplace();
     ShadingEnv env = make_shading_env(g, ctx);
     env.camera_from_shader = inst_->camera_from_shader;
     sc.lights.reset(ctx.lights);

@@ -235,8 +235,6 @@ class Checker {
     if (s.kind == StmtKind::Illuminance) want = {Base::String, Base::Point, Base::Vector, Base::Float};
     else if (s.kind == StmtKind::Illuminate) want = {Base::Point, Base::Vector, Base::Float};
     else want = {Base::Vector, Base::Float};
-    size_t given = 0;
-    for (auto& e : s.exprs) given += e != nullptr;
     const size_t max_args = want.size();
     if (s.exprs.size() > max_args)
       log_.error(s.at, std::string(what) + " takes at most " + std::to_string(max_args) + " arguments");
@@ -250,10 +248,7 @@ class Checker {
       log_.error(s.at, "illuminate takes a position, and optionally an axis and an angle");
     if (s.kind == StmtKind::Solar && geo != 0 && geo != 2)
       log_.error(s.at, "solar takes no arguments, or an axis and an angle");
-    (void)given;
-    ++lights_;
     scoped(*s.body[0]);
-    --lights_;
   }
 
   void condition(Expr& e) {
@@ -529,7 +524,6 @@ class Checker {
   std::vector<Scope> scopes_;
   const FuncDef* func_ = nullptr;
   int loops_ = 0;
-  int lights_ = 0;
 };
 
 }  // namespace

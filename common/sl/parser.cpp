@@ -340,17 +340,12 @@ class Parser {
   StmtPtr decl_stmt() {
     auto s = make(StmtKind::Decl, peek().at);
     s->decl_type.varying = true;
-    bool storage_given = false;
     while (is_word("extern") || is_word("output") || is_word("uniform") || is_word("varying")) {
       const std::string w = next().text;
       if (w == "extern") s->is_extern = true;
       else if (w == "output") s->is_output = true;
-      else {
-        s->decl_type.varying = (w == "varying");
-        storage_given = true;
-      }
+      else s->decl_type.varying = (w == "varying");
     }
-    (void)storage_given;
     parse_base(next().text, s->decl_type.base);
     do {
       DeclItem it;
