@@ -114,6 +114,8 @@ add_library(reyes_core STATIC
   texture/texture_maker.cpp
   reyes/tess_decision.cpp
   reyes/dice.cpp
+  reyes/edge_lattice.cpp
+  reyes/stitch.cpp
   reyes/shade.cpp
   reyes/sample_buffer.cpp
   reyes/sample_quad.cpp

@@ -37,6 +37,7 @@ set(REYES_UNIT_TESTS
   detail_test
   grid_cache_test
   split_cache_test
+  watertight_test
 )
 include(GoogleTest)
 # deep_test reads deep images back with OpenEXR itself.

@@ -385,27 +385,10 @@ double distance_from_P(const Shape& s, const ShapeVar& var, int n) {
   return worst;
 }
 
-// Pixels not wholly covered whose eight neighbours three pixels away all are: cracks.
-int interior_partial_pixels(const FrameImage& im) {
-  const PixelRect& r = im.rect();
-  auto full = [&](int x, int y) { return test::pixel(im, x, y, 3) == 1.0f; };
-  int cracks = 0;
-  for (int y = r.y0 + 3; y < r.y1 - 3; ++y)
-    for (int x = r.x0 + 3; x < r.x1 - 3; ++x) {
-      if (full(x, y)) continue;
-      bool inside = true;
-      for (int dy = -3; dy <= 3; dy += 3)
-        for (int dx = -3; dx <= 3; dx += 3)
-          inside = inside && ((dx == 0 && dy == 0) || full(x + dx, y + dy));
-      cracks += inside;
-    }
-  return cracks;
-}
-
 TEST(Subdiv, CubeShowsNoCracks) {
-  // Patches are diced independently (no watertight dicing yet, as for patch meshes), so
-  // this records that the limit patches meet: a constant cube, box filter, no partly
-  // covered pixel inside its silhouette (a head-on Disk at 512 x 512 shows a dozen or more).
+  // The limit patches meet and their faces' shared edges dice alike (watertight_test has
+  // the other surfaces): a constant cube, box filter, no partly covered pixel inside its
+  // silhouette.
   const std::string rib =
       "Format 256 256 1\nPixelSamples 4 4\nPixelFilter \"box\" 1 1\n"
       "Projection \"perspective\" \"fov\" 40\nTranslate 0 0 3.2\nRotate -30 1 0 0\n"
@@ -414,7 +397,7 @@ TEST(Subdiv, CubeShowsNoCracks) {
             cube_mesh(cube_points(), "[\"crease\"] [5 1] [4 5 7 6 4] [2]"));
   auto out = test::render_text(rib);
   EXPECT_GT(test::pixel(out.frame.image, 128, 128, 3), 0.99f);
-  EXPECT_EQ(interior_partial_pixels(out.frame.image), 0);
+  EXPECT_EQ(test::interior_partial_pixels(out.frame.image), 0);
 }
 
 TEST(Subdiv, VertexVariablesFollowTheLimitLikeP) {

@@ -20,3 +20,23 @@ Rendered render_text(const std::string& rib, RenderSettings settings) {
 }
 
 }  // namespace reyes::test
+
+namespace reyes::test {
+
+int interior_partial_pixels(const FrameImage& im) {
+  const PixelRect& r = im.rect();
+  auto full = [&](int x, int y) { return pixel(im, x, y, 3) == 1.0f; };
+  int cracks = 0;
+  for (int y = r.y0 + 3; y < r.y1 - 3; ++y)
+    for (int x = r.x0 + 3; x < r.x1 - 3; ++x) {
+      if (full(x, y)) continue;
+      bool inside = true;
+      for (int dy = -3; dy <= 3; dy += 3)
+        for (int dx = -3; dx <= 3; dx += 3)
+          inside = inside && ((dx == 0 && dy == 0) || full(x + dx, y + dy));
+      cracks += inside;
+    }
+  return cracks;
+}
+
+}  // namespace reyes::test

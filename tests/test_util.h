@@ -34,4 +34,8 @@ inline float pixel(const FrameImage& im, int x, int y, int c) {
   return im.rgba()[(size_t(y - r.y0) * r.width() + (x - r.x0)) * 4 + c];
 }
 
+// Pixels not wholly covered whose eight neighbours three pixels away all are: cracks between
+// pieces of a surface (with a box filter, a constant shader and no transparency).
+int interior_partial_pixels(const FrameImage& im);
+
 }  // namespace reyes::test

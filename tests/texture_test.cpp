@@ -527,7 +527,11 @@ TEST(Bump, MinifiedBumpsAreFilteredNotAliased) {
   std::printf(
       "grazing bumps RMSE against the 64x reference: filtered %.4f, point sampled %.4f (%.1fx)\n",
       e_filtered, e_point, e_point / e_filtered);
-  EXPECT_LT(e_filtered * 2.5, e_point);  // measured: 0.036 against 0.107 (2.9x)
+  // measured: 0.0366 against 0.0713 (1.9x). The point-sampled error is aliasing, so it moves
+  // with where the shading points fall: 0.107 (2.9x) before watertight dicing put each
+  // piece's side vertices on its edge's lattice; the filtered error did not move (0.0364).
+  EXPECT_LT(e_filtered, 0.045);
+  EXPECT_LT(e_filtered * 1.6, e_point);
   EXPECT_EQ(sc.warnings_with("waves"), 0);
 }
 

@@ -78,18 +78,17 @@ bool touches(const Box3& raster, const PixelRect& r) {
   return !(raster.hi.x < r.x0 || raster.hi.y < r.y0 || raster.lo.x >= r.x1 || raster.lo.y >= r.y1);
 }
 
-void split_piece(const Piece& p, TessAction a, std::vector<Piece>& stack, bool eye, int askers) {
+void split_piece(const Piece& p, const TessDecision& d, int max_count, std::vector<Piece>& stack,
+                 int askers) {
   Piece lo = p, hi = p;
   lo.depth = hi.depth = p.depth + 1;
   lo.askers = hi.askers = askers;
-  if (eye) lo.eye_splits = hi.eye_splits = p.eye_splits + 1;
-  if (a == TessAction::SplitU) {
-    double mid = 0.5 * (p.range.u0 + p.range.u1);
-    lo.range.u1 = hi.range.u0 = mid;
-  } else {
-    double mid = 0.5 * (p.range.v0 + p.range.v1);
-    lo.range.v1 = hi.range.v0 = mid;
-  }
+  if (d.eye_split) lo.eye_splits = hi.eye_splits = p.eye_splits + 1;
+  const bool split_u = d.action == TessAction::SplitU;
+  const double mid = d.split_at;
+  (split_u ? lo.range.u1 : lo.range.v1) = mid;
+  (split_u ? hi.range.u0 : hi.range.v0) = mid;
+  split_edges(d.edges, p.range, split_u, mid, max_count, lo.edges, hi.edges);
   stack.push_back(hi);  // LIFO: `lo` is processed first
   stack.push_back(lo);
 }
@@ -143,7 +142,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
   for (uint32_t index : cand) {
     const ScenePrimitive& prim = scene.primitives[index];
     stack.clear();
-    stack.push_back(Piece{&prim, ParamRange{}, 0});
+    stack.push_back(root_piece(&prim));
     while (!stack.empty()) {
       Piece piece = stack.back();
       stack.pop_back();
@@ -176,7 +175,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
                            "screen that moves or blurs across it?)");
         const int askers =
             ctx.splits && info.raster ? ctx.splits->layout().buckets_touching(*info.raster) : 0;
-        split_piece(piece, d.action, stack, d.eye_split, askers);
+        split_piece(piece, d, opt.limits.gridsize, stack, askers);
         continue;
       }
       if (d.depth_clamped) {
@@ -188,13 +187,15 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
       if (ctx.grids) shaded = ctx.grids->find(key);
       if (!shaded) {
         auto fresh = std::make_shared<Grid>();
-        dice(piece, d.nu, d.nv, *fresh);
+        Piece diced = piece;
+        diced.edges = d.edges;  // with every vertex count decided
+        dice(diced, d.nu, d.nv, *fresh);
         ++st.grids;
         st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
         shade_grid(scene, piece, setup.seed(), *fresh,
                    {&scratch, ctx.textures, ctx.warnings, ctx.print});
         project_grid(cam, *fresh);
-        if (prim.moves() && dims.time) dice_motion_keys(piece, d.nu, d.nv, cam, *fresh);
+        if (prim.moves() && dims.time) dice_motion_keys(diced, d.nu, d.nv, cam, *fresh);
         shed_shading_inputs(*fresh);
         const Box3* raster = info.raster ? &*info.raster : nullptr;
         if (ctx.grids && ctx.grids->insert(key, fresh, raster)) ++st.grids_shaded_again;

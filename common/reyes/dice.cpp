@@ -2,6 +2,8 @@
 
 #include <array>
 
+#include "common/reyes/stitch.h"
+
 namespace reyes {
 
 namespace {
@@ -37,6 +39,7 @@ void dice_motion_keys(const Piece& piece, int nu, int nv, const Camera& camera, 
   SurfaceSamples s;
   for (size_t k = 1; k < prim.keys.size(); ++k) {
     prim.keys[k]->eval(piece.range, nu, nv, s);
+    stitch_positions(piece, *prim.keys[k], nu, nv, s.P);
     auto& out = g.raster_keys[k];
     out.resize(s.P.size());
     for (size_t i = 0; i < s.P.size(); ++i)
@@ -67,6 +70,16 @@ void default_st(const Shape& shape, const Attributes& attrs, Grid& g) {
 }  // namespace
 
 void dice(const Piece& piece, int nu, int nv, Grid& g) {
+  dice_uniform(piece, nu, nv, g);
+  stitch_grid(piece, g);
+}
+
+void dice_uniform(const Piece& piece, int nu, int nv, Grid& g) {
+  dice_vertices(piece, nu, nv, g);
+  if (!piece.prim->shape->keep_mask(piece.range, nu, nv, g.keep)) g.keep.clear();
+}
+
+void dice_vertices(const Piece& piece, int nu, int nv, Grid& g) {
   const Shape& shape = *piece.prim->shape;
   const Attributes& attrs = *piece.prim->attrs;
   g.nu = nu;
@@ -86,7 +99,7 @@ void dice(const Piece& piece, int nu, int nv, Grid& g) {
   }
   repair_normals(g);
   g.N = g.Ng;
-  if (!shape.keep_mask(piece.range, nu, nv, g.keep)) g.keep.clear();
+  g.keep.clear();
 
   // Shader-visible u, v: the piece's range mapped into the shape's window.
   const ParamRange& w = shape.uv_window;

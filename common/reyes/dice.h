@@ -7,7 +7,13 @@
 
 namespace reyes {
 
+// The vertices on the piece's sides are its edges' (stitch.h), so neighbours meet.
 void dice(const Piece& piece, int nu, int nv, Grid& grid);
+
+// Uniformly over the piece's range, its sides as they fall.
+void dice_uniform(const Piece& piece, int nu, int nv, Grid& grid);
+// The same without Shape::keep_mask (the vertices only: an edge's, for stitching).
+void dice_vertices(const Piece& piece, int nu, int nv, Grid& grid);
 
 // For a moving primitive: raster positions of the same vertices at every time key
 // (grid.raster_keys, grid.key_times). Shading stays at shutter open (key 0).

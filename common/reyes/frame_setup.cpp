@@ -18,7 +18,7 @@ FrameSetup::FrameSetup(const Scene& scene) {
   rows_ = std::max(1, (area_.height() + cell_ - 1) / cell_);
   cells_.resize(size_t(cols_) * rows_);
   for (uint32_t i = 0; i < scene.primitives.size(); ++i) {
-    Piece root{&scene.primitives[i], ParamRange{}, 0};
+    const Piece root = root_piece(&scene.primitives[i]);
     Box3 b = piece_bound(root);
     if (b.empty() || !b.finite() || b.hi.z < cam.near_clip() || b.lo.z > cam.far_clip()) {
       ++culled_;

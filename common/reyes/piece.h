@@ -2,6 +2,7 @@
 // A piece of a primitive: the primitive and the part of its parameter range still to be
 // split or diced.
 #include "common/geometry/shape.h"
+#include "common/reyes/edge_lattice.h"
 #include "common/scene/scene.h"
 
 namespace reyes {
@@ -12,7 +13,15 @@ struct Piece {
   int depth = 0;
   int eye_splits = 0;  // splits made because the piece straddled the eye plane
   int askers = 0;      // buckets that reach this piece (those that split its parent); 0: not known
+  PieceEdges edges;    // the edges its sides lie on (a primitive's whole range: its own sides)
 };
+
+// A primitive's whole range, its sides its own edges.
+inline Piece root_piece(const ScenePrimitive* prim) {
+  Piece p;
+  p.prim = prim;
+  return p;
+}
 
 // The camera-space bound of a piece, grown by the displacement bound when
 // the primitive really displaces.
