@@ -4,15 +4,29 @@
 
 namespace reyes {
 
+namespace {
+
+// ", dicing 1.23": micropolygons diced per covered pixel per ShadingRate (1 when each is as
+// large as ShadingRate asks and nothing is hidden or off the image).
+std::string dicing_text(const RenderCounters& c) {
+  if (c.covered_area <= 0) return {};
+  char buf[96];
+  std::snprintf(buf, sizeof buf, ", dicing %.2f (micropolygons per covered pixel per ShadingRate)",
+                double(c.diced_area) / double(c.covered_area));
+  return buf;
+}
+
+}  // namespace
+
 void print_render_stats(std::FILE* to, const std::string& label, const std::string& how,
                         double seconds, int buckets, const RenderCounters& c) {
   std::fprintf(to,
                "%s: %.3fs%s, %d buckets, %lld pieces, %lld splits, %lld grids, %lld "
                "micropolygons diced, %lld sampled, %lld sample hits, %lld grids shaded more "
-               "than once%s\n",
+               "than once%s%s\n",
                label.c_str(), seconds, how.c_str(), buckets, c.pieces, c.splits, c.grids,
                c.micropolygons_diced, c.micropolygons_sampled, c.sample_hits, c.grids_shaded_again,
-               c.used_fragments ? ", A-buffer used" : "");
+               c.used_fragments ? ", A-buffer used" : "", dicing_text(c).c_str());
 }
 
 void print_texture_stats(std::FILE* to, const std::string& label, const RenderCounters& c,

@@ -13,6 +13,9 @@
 //   ## check: mean-rgb R G B TOL      the mean colour likewise
 //   ## check: max-alpha V TOL         the largest alpha is V within TOL
 //   ## check: same-as FILE TOL        RMSE against FILE (in scenes/stiff/ref/) is below TOL
+//   ## check: max-splits N            the frame's splits, all buckets, are at most N
+//   ## check: max-dicing V            micropolygons diced per covered pixel per ShadingRate
+//                                     (--stats's "dicing", 1 ideal) is at most V
 //
 // Every rendered scene must also give only finite pixels, and a process that renders one
 // must stay below a memory bound (ctest runs each scene in its own process; its time is
@@ -220,12 +223,17 @@ TEST_P(StiffScene, MeetsItsExpectation) {
     SCOPED_TRACE("check " + c.kind);
     if (c.kind == "max-splits")  // work, counted: the frame's splits (all buckets)
       EXPECT_LE(fr.stats.splits, c.nums.empty() ? 0.0 : c.nums[0]);
+    else if (c.kind == "max-dicing")
+      EXPECT_LE(double(fr.stats.diced_area) / std::max<uint64_t>(1, fr.stats.covered_area),
+                c.nums.empty() ? 0.0 : c.nums[0]);
     else
       run_check(c, fr.image);
   }
-  std::printf("%s: %.3f s, %llu splits, %llu micropolygons, peak RSS %ld MiB\n", GetParam().c_str(),
-              fr.seconds, (unsigned long long)fr.stats.splits,
-              (unsigned long long)fr.stats.micropolygons_diced, peak_rss_mib());
+  std::printf("%s: %.3f s, %llu splits, %llu micropolygons, dicing %.2f, peak RSS %ld MiB\n",
+              GetParam().c_str(), fr.seconds, (unsigned long long)fr.stats.splits,
+              (unsigned long long)fr.stats.micropolygons_diced,
+              double(fr.stats.diced_area) / std::max<uint64_t>(1, fr.stats.covered_area),
+              peak_rss_mib());
   EXPECT_LT(peak_rss_mib(), kMemoryBoundMiB);
 }
 

@@ -6,6 +6,7 @@
 
 #include <string>
 
+#include "common/reyes/edge_lattice.h"
 #include "tests/shader_scene.h"
 #include "tests/test_util.h"
 
@@ -89,40 +90,81 @@ std::string subdiv() {
          "] [" + idx + "] [\"interpolateboundary\"] [0 0] [] [] \"P\" [" + pts + "]\n";
 }
 
-TEST(Watertight, DiskHeadOn) {
-  double cover = 0;
-  EXPECT_EQ(cracks_in(scene("", kDisk), &cover), 0);
-  EXPECT_GT(cover, 0.5 * 384 * 384);
-  EXPECT_EQ(cracks_in(scene(with_focus(3), kDisk)), 0);
+std::vector<int> lattice_points(const EdgeRef& e, double c, double d, std::vector<bool>* moved) {
+  std::vector<EdgePoint> pts;
+  edge_points(e, c, d, pts);
+  std::vector<int> k;
+  for (const EdgePoint& q : pts) {
+    k.push_back(q.k);
+    if (moved) moved->push_back(q.moved);
+  }
+  return k;
 }
 
-TEST(Watertight, Sphere) {
-  double cover = 0;
-  EXPECT_EQ(cracks_in(scene("", kSphere), &cover), 0);
-  EXPECT_GT(cover, 0.3 * 384 * 384);
-  EXPECT_EQ(cracks_in(scene(with_focus(1.75), kSphere)), 0);
+TEST(Watertight, ASideTakesItsEdgesLatticePoints) {
+  const EdgeRef e{0.0, 1.0, 4};  // points at 0, 0.25, 0.5, 0.75, 1
+  std::vector<bool> moved;
+  EXPECT_EQ(lattice_points(e, 0.0, 1.0, &moved), (std::vector<int>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(moved, std::vector<bool>(5, false));
+  EXPECT_EQ(edge_intervals(e, 0.0, 1.0), 4);
+  // A part that starts and ends between lattice points: its ends go to the nearer ones.
+  moved.clear();
+  EXPECT_EQ(lattice_points(e, 0.3, 0.9, &moved), (std::vector<int>{1, 2, 3, 4}));
+  EXPECT_EQ(moved, (std::vector<bool>{true, false, false, true}));
+  EXPECT_EQ(edge_intervals(e, 0.3, 0.9), 3);
+  moved.clear();
+  EXPECT_EQ(lattice_points(e, 0.3, 0.6, &moved), (std::vector<int>{1, 2}));  // 0.5 is the end's
+  EXPECT_EQ(moved, (std::vector<bool>{true, true}));
+  EXPECT_EQ(edge_intervals(e, 0.3, 0.6), 1);
+  // Within one interval, both ends at one point: the side collapses (still one interval).
+  EXPECT_EQ(lattice_points(e, 0.26, 0.3, nullptr), (std::vector<int>{1, 1}));
+  EXPECT_EQ(edge_intervals(e, 0.26, 0.3), 1);
+  // Split points that are lattice points up to rounding count as lattice points.
+  moved.clear();
+  const EdgeRef thirds{0.2, 0.5, 3};
+  EXPECT_EQ(lattice_points(thirds, lattice_param(thirds, 1), 0.5, &moved),
+            (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(moved, std::vector<bool>(3, false));
 }
 
-TEST(Watertight, BicubicPatchMesh) {
-  double cover = 0;
-  EXPECT_EQ(cracks_in(scene("", patch_mesh()), &cover), 0);
-  EXPECT_GT(cover, 0.3 * 384 * 384);
-  EXPECT_EQ(cracks_in(scene(with_focus(2.2), patch_mesh())), 0);
+TEST(Watertight, SplitsKeepCountedEdgesAndCutLongOnes) {
+  const ParamRange r{0.0, 1.0, 0.0, 1.0};
+  PieceEdges e;
+  e[kSideV0] = {0.0, 1.0, 10};   // kept: both halves use its lattice
+  e[kSideV1] = {0.0, 1.0, 300};  // longer than a grid: cut in two new edges
+  e[kSideU0] = {0.0, 1.0, 7};
+  e[kSideU1] = {0.0, 1.0, 9};
+  PieceEdges lo, hi;
+  split_edges(e, r, /*split_u=*/true, 0.5, 256, lo, hi);
+  EXPECT_EQ(lo[kSideV0].T, 10);
+  EXPECT_EQ(hi[kSideV0].T, 10);
+  EXPECT_EQ(lo[kSideV0].b, 1.0);
+  EXPECT_EQ(lo[kSideV1].T, 0);  // to be counted again, from the half edge alone
+  EXPECT_EQ(lo[kSideV1].b, 0.5);
+  EXPECT_EQ(hi[kSideV1].a, 0.5);
+  EXPECT_EQ(lo[kSideU0].T, 7);  // the sides the split does not cross stay
+  EXPECT_EQ(hi[kSideU1].T, 9);
+  // The split line is one new edge of both halves.
+  EXPECT_EQ(lo[kSideU1].T, 0);
+  EXPECT_EQ(hi[kSideU0].T, 0);
+  EXPECT_EQ(lo[kSideU1].a, hi[kSideU0].a);
+  EXPECT_EQ(lo[kSideU1].b, hi[kSideU0].b);
 }
 
-TEST(Watertight, Nurbs) {
+// No cracks with a pinhole camera nor with depth of field focused at `focus`, and the
+// surface covers at least `min_cover` of the frame (so it really is in view).
+void expect_watertight(const std::string& body, double focus, double min_cover) {
   double cover = 0;
-  EXPECT_EQ(cracks_in(scene("", nurbs()), &cover), 0);
-  EXPECT_GT(cover, 0.3 * 384 * 384);
-  EXPECT_EQ(cracks_in(scene(with_focus(2.3), nurbs())), 0);
+  EXPECT_EQ(cracks_in(scene("", body), &cover), 0);
+  EXPECT_GT(cover, min_cover * 384 * 384);
+  EXPECT_EQ(cracks_in(scene(with_focus(focus), body)), 0) << "in focus";
 }
 
-TEST(Watertight, SubdivisionSurface) {
-  double cover = 0;
-  EXPECT_EQ(cracks_in(scene("", subdiv()), &cover), 0);
-  EXPECT_GT(cover, 0.3 * 384 * 384);
-  EXPECT_EQ(cracks_in(scene(with_focus(2.4), subdiv())), 0);
-}
+TEST(Watertight, DiskHeadOn) { expect_watertight(kDisk, 3.0, 0.5); }
+TEST(Watertight, Sphere) { expect_watertight(kSphere, 1.75, 0.3); }
+TEST(Watertight, BicubicPatchMesh) { expect_watertight(patch_mesh(), 2.2, 0.3); }
+TEST(Watertight, Nurbs) { expect_watertight(nurbs(), 2.3, 0.3); }
+TEST(Watertight, SubdivisionSurface) { expect_watertight(subdiv(), 2.4, 0.3); }
 
 // Displaced along the normal by a function of the position (the same at a shared vertex
 // whichever piece shades it), so the shared edges stay shared after displacement. The

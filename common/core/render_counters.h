@@ -15,6 +15,10 @@ struct RenderCounters {
   long long texture_files = 0, texture_bytes_read = 0, texture_tiles = 0;
   long long texture_lookups = 0, texture_misses = 0;
   bool used_fragments = false;  // some bucket kept fragments (transparency, CSG): the A-buffer
+  // Micropolygons diced times their ShadingRate, and the area the image covers (its alpha
+  // summed), in 1/1024 pixel units: diced_area / covered_area is 1 when every micropolygon
+  // is as large as ShadingRate asks and nothing covers a pixel twice.
+  long long diced_area = 0, covered_area = 0;
 
   // Sums `o` in. A worker's report is not trusted: negative figures count as 0 and the sums
   // saturate instead of overflowing.
@@ -31,6 +35,7 @@ struct RenderCounters {
     sum(texture_files, o.texture_files), sum(texture_bytes_read, o.texture_bytes_read);
     sum(texture_tiles, o.texture_tiles);
     sum(texture_lookups, o.texture_lookups), sum(texture_misses, o.texture_misses);
+    sum(diced_area, o.diced_area), sum(covered_area, o.covered_area);
     used_fragments = used_fragments || o.used_fragments;
   }
 };

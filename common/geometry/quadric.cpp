@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace reyes {
 
@@ -39,13 +40,24 @@ const char* QuadricShape::kind() const {
   return "Quadric";
 }
 
-void QuadricShape::eval_object(double u, double v, DVec3& P, DVec3& dPdu, DVec3& dPdv) const {
-  const double th = u * theta_max_rad_, ct = std::cos(th), st = std::sin(th);
+QuadricShape::Angle QuadricShape::sweep(double u) const {
+  const double th = u * theta_max_rad_;
+  return Angle{std::cos(th), std::sin(th)};
+}
+
+QuadricShape::Angle QuadricShape::phi(double v) const {
+  if (q_.kind != QuadricKind::Sphere && q_.kind != QuadricKind::Torus) return Angle{1.0, 0.0};
+  const double p = phi_min_ + v * (phi_max_ - phi_min_);
+  return Angle{std::cos(p), std::sin(p)};
+}
+
+void QuadricShape::eval_object(Angle theta, double v, Angle ph, DVec3& P, DVec3& dPdu,
+                               DVec3& dPdv) const {
+  const double ct = theta.c, st = theta.s, cp = ph.c, sp = ph.s;
   const double tm = theta_max_rad_;
   switch (q_.kind) {
     case QuadricKind::Sphere: {
-      double r = q_.a, dphi = phi_max_ - phi_min_, phi = phi_min_ + v * dphi;
-      double cp = std::cos(phi), sp = std::sin(phi);
+      double r = q_.a, dphi = phi_max_ - phi_min_;
       P = DVec3(r * ct * cp, r * st * cp, r * sp);
       dPdu = DVec3(-r * st * cp * tm, r * ct * cp * tm, 0.0);
       dPdv = DVec3(-r * ct * sp * dphi, -r * st * sp * dphi, r * cp * dphi);
@@ -92,8 +104,7 @@ void QuadricShape::eval_object(double u, double v, DVec3& P, DVec3& dPdu, DVec3&
       break;
     }
     case QuadricKind::Torus: {
-      double R = q_.a, rm = q_.b, dphi = phi_max_ - phi_min_, phi = phi_min_ + v * dphi;
-      double cp = std::cos(phi), sp = std::sin(phi), rr = R + rm * cp;
+      double R = q_.a, rm = q_.b, dphi = phi_max_ - phi_min_, rr = R + rm * cp;
       P = DVec3(rr * ct, rr * st, rm * sp);
       dPdu = DVec3(-rr * st * tm, rr * ct * tm, 0.0);
       dPdv = DVec3(-rm * sp * dphi * ct, -rm * sp * dphi * st, rm * cp * dphi);
@@ -107,11 +118,15 @@ void QuadricShape::eval(const ParamRange& r, int nu, int nv, SurfaceSamples& out
   out.P.resize(n);
   out.dPdu.resize(n);
   out.dPdv.resize(n);
+  // The sweep's cosine and sine per column and the sphere's or torus's per row, once each.
+  std::vector<Angle> theta(static_cast<size_t>(nu) + 1);
+  for (int i = 0; i <= nu; ++i) theta[i] = sweep(r.u_at(i, nu));
   for (int j = 0; j <= nv; ++j) {
-    double v = r.v_at(j, nv);
+    const double v = r.v_at(j, nv);
+    const Angle ph = phi(v);
     for (int i = 0; i <= nu; ++i) {
       DVec3 P, du, dv;
-      eval_object(r.u_at(i, nu), v, P, du, dv);
+      eval_object(theta[i], v, ph, P, du, dv);
       int k = j * (nu + 1) + i;
       out.P[k] = Vec3(transform_point(camera_from_object_, P));
       out.dPdu[k] = Vec3(transform_vector(camera_from_object_, du));

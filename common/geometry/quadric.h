@@ -25,10 +25,16 @@ class QuadricShape : public Shape {
   Box3 bound(const ParamRange& r) const override;
   int min_dice() const override { return 8; }
   void eval(const ParamRange& r, int nu, int nv, SurfaceSamples& out) const override;
-  // Object-space point and derivatives at (u, v).
-  void eval_object(double u, double v, DVec3& P, DVec3& dPdu, DVec3& dPdv) const;
 
  private:
+  struct Angle {
+    double c, s;  // cosine and sine
+  };
+  Angle sweep(double u) const;  // theta at u
+  Angle phi(double v) const;    // the sphere's latitude or the torus's tube angle at v
+  // Object-space point and derivatives at (u, v), given their angles.
+  void eval_object(Angle theta, double v, Angle phi, DVec3& P, DVec3& dPdu, DVec3& dPdv) const;
+
   QuadricParams q_;
   Mat4 camera_from_object_;
   double theta_max_rad_;

@@ -18,6 +18,8 @@ void to_proto(const RenderCounters& c, v1::RenderCounters* out) {
   out->set_used_fragments(c.used_fragments);
   out->set_texture_lookups(c.texture_lookups);
   out->set_texture_misses(c.texture_misses);
+  out->set_diced_area(c.diced_area);
+  out->set_covered_area(c.covered_area);
 }
 
 RenderCounters from_proto(const v1::RenderCounters& m) {
@@ -35,6 +37,8 @@ RenderCounters from_proto(const v1::RenderCounters& m) {
   c.used_fragments = m.used_fragments();
   c.texture_lookups = m.texture_lookups();
   c.texture_misses = m.texture_misses();
+  c.diced_area = m.diced_area();
+  c.covered_area = m.covered_area();
   return c;
 }
 

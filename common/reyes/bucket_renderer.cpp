@@ -27,6 +27,8 @@ void BucketStats::add(const BucketStats& o) {
   eye_culled += o.eye_culled;
   depth_clamped += o.depth_clamped;
   grids_shaded_again += o.grids_shaded_again;
+  diced_area += o.diced_area;
+  covered_area += o.covered_area;
   used_fragments = used_fragments || o.used_fragments;
   first_eye_culled = std::min(first_eye_culled, o.first_eye_culled);
   first_depth_clamped = std::min(first_depth_clamped, o.first_depth_clamped);
@@ -39,6 +41,7 @@ RenderCounters BucketStats::counters() const {
   c.micropolygons_diced = ll(micropolygons_diced);
   c.micropolygons_sampled = ll(micropolygons_sampled), c.sample_hits = ll(sample_hits);
   c.grids_shaded_again = ll(grids_shaded_again);
+  c.diced_area = ll(diced_area), c.covered_area = ll(covered_area);
   c.used_fragments = used_fragments;
   return c;
 }
@@ -72,6 +75,14 @@ bool opaque(const Grid& g) {
   for (const Color& o : g.Oi)
     if (!(o.r >= 1.0f && o.g >= 1.0f && o.b >= 1.0f)) return false;
   return true;
+}
+
+constexpr double kAreaUnits = 1024;  // BucketStats::diced_area and covered_area per pixel
+
+uint64_t covered_area(const Tile& tile) {
+  double a = 0;
+  for (size_t i = 3; i < tile.rgba.size(); i += 4) a += std::clamp(tile.rgba[i], 0.0f, 1.0f);
+  return static_cast<uint64_t>(std::llround(a * kAreaUnits));
 }
 
 bool touches(const Box3& raster, const PixelRect& r) {
@@ -192,6 +203,8 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         dice(diced, d.nu, d.nv, *fresh);
         ++st.grids;
         st.micropolygons_diced += static_cast<uint64_t>(d.nu) * d.nv;
+        st.diced_area += static_cast<uint64_t>(
+            std::llround(double(d.nu) * d.nv * prim.attrs->shading_rate * kAreaUnits));
         shade_grid(scene, piece, setup.seed(), *fresh,
                    {&scratch, ctx.textures, ctx.warnings, ctx.print});
         project_grid(cam, *fresh);
@@ -232,6 +245,7 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
   st.sample_hits += samples.stats().sample_hits;
   st.fragments_culled += samples.stats().fragments_culled;
   Tile tile = resolve_tile(samples, bucket, opt.filter, opt.depth_filter);
+  st.covered_area += covered_area(tile);
   if (wants_deep(opt.displays)) tile.deep = resolve_deep(samples, bucket, opt.limits);
   if (scene.imager) {
     ShadeContext ictx;

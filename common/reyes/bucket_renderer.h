@@ -27,6 +27,9 @@ struct BucketStats {
   // file:line; the lowest, so the same one whatever the bucket order).
   uint32_t first_eye_culled = UINT32_MAX, first_depth_clamped = UINT32_MAX;
   uint64_t grids_shaded_again = 0;  // shaded here although a neighbour bucket had shaded it
+  // Micropolygons diced times their ShadingRate, and the bucket's alpha summed, in 1/1024
+  // pixel units (RenderCounters::diced_area, covered_area).
+  uint64_t diced_area = 0, covered_area = 0;
   bool used_fragments = false;
   void add(const BucketStats& o);
   // The figures --stats prints (no texture figures: those are the texture layer's).

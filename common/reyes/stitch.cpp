@@ -1,6 +1,9 @@
 #include "common/reyes/stitch.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <utility>
 
 #include "common/reyes/dice.h"
 
@@ -8,13 +11,39 @@ namespace reyes {
 
 namespace {
 
-// A side vertex of the grid and the edge point it goes to: lattice point k of side `side`'s
-// edge.
+// A side vertex of the grid that moves and the edge point it goes to: lattice point k of
+// side `side`'s edge.
 struct SideVertex {
   int side;
   int grid_index;
   int k;
 };
+
+// Grid vertex (i, j) of side `side`'s i-th vertex.
+std::pair<int, int> grid_vertex(int side, int i, int nu, int nv) {
+  switch (side) {
+    case kSideV0:
+      return {i, 0};
+    case kSideV1:
+      return {i, nv};
+    case kSideU0:
+      return {0, i};
+    default:
+      return {nu, i};
+  }
+}
+
+// Whether lattice point k of side s's edge is where grid vertex (i, j) already is (to
+// rounding: the uniform grid's parameter and the lattice's are computed differently).
+bool already_there(const Piece& p, int s, int k, int i, int j, int nu, int nv) {
+  const double x = lattice_param(p.edges[s], k);
+  double c, d, fixed;
+  side_interval(p.range, s, c, d, fixed);
+  const double tol = 1e-12 * std::max(1.0, std::abs(d - c));
+  const double u = p.range.u_at(i, nu), v = p.range.v_at(j, nv);
+  return along_u(s) ? std::abs(x - u) <= tol && std::abs(fixed - v) <= tol
+                    : std::abs(x - v) <= tol && std::abs(fixed - u) <= tol;
+}
 
 int grid_index(int side, int i, int nu, int nv) {
   switch (side) {
@@ -46,9 +75,9 @@ Source corner_source(int su, const EdgePoint* pu, int sv, const EdgePoint* pv) {
   return Source{};
 }
 
-// Every side vertex of an nu x nv grid over `p`. The vertices that go to a side's end point
-// (several, where the grid is finer than the edge) go where its corner goes, so both sides of
-// a moved corner and both pieces beside it agree.
+// Every side vertex of an nu x nv grid over `p` that is not already at its edge point. The
+// vertices that go to a side's end point (several, where the grid is finer than the edge) go
+// where its corner goes, so both sides of a moved corner and both pieces beside it agree.
 std::vector<SideVertex> side_vertices(const Piece& p, int nu, int nv) {
   std::array<std::vector<EdgePoint>, 4> pts;
   for (int side = 0; side < 4; ++side) {
@@ -79,7 +108,9 @@ std::vector<SideVertex> side_vertices(const Piece& p, int nu, int nv) {
       const Source src = first  ? corner[first_corner[side]]
                          : last ? corner[last_corner[side]]
                                 : Source{side, pts[side][j].k};
-      out.push_back(SideVertex{src.side, grid_index(side, i, nu, nv), src.k});
+      const auto [gi, gj] = grid_vertex(side, i, nu, nv);
+      if (!already_there(p, src.side, src.k, gi, gj, nu, nv))
+        out.push_back(SideVertex{src.side, grid_index(side, i, nu, nv), src.k});
     }
   }
   return out;
@@ -110,38 +141,60 @@ void set_vertex(Grid& g, const Grid& e, const SideVertex& sv) {
       set_from(g.user[k].data, di, e.user[k].data, sv.k, g.user[k].components);
 }
 
-Piece edge_piece(const Piece& p, int side) {
+// The lattice points k0..k1 of side s's edge, as a (degenerate) range of k1 - k0 intervals.
+ParamRange lattice_span(const Piece& p, int side, int k0, int k1) {
   double c, d, fixed;
   side_interval(p.range, side, c, d, fixed);
-  Piece e = p;
-  e.range = edge_range(p.edges[side], side, fixed);
-  e.edges = PieceEdges{};
-  return e;
+  const EdgeRef& e = p.edges[side];
+  EdgeRef span{lattice_param(e, k0), lattice_param(e, k1), k1 - k0};
+  return edge_range(span, side, fixed);
 }
+
+// The lattice points each side's moving vertices need: first and last (first > last: none).
+std::array<std::pair<int, int>, 4> spans_needed(const std::vector<SideVertex>& moves) {
+  std::array<std::pair<int, int>, 4> span;
+  span.fill({1 << 30, -1});
+  for (const SideVertex& sv : moves) {
+    span[sv.side].first = std::min(span[sv.side].first, sv.k);
+    span[sv.side].second = std::max(span[sv.side].second, sv.k);
+  }
+  return span;
+}
+
+int span_nu(int side, std::pair<int, int> s) { return along_u(side) ? s.second - s.first : 0; }
+int span_nv(int side, std::pair<int, int> s) { return along_u(side) ? 0 : s.second - s.first; }
 
 }  // namespace
 
 void stitch_grid(const Piece& piece, Grid& g) {
+  const std::vector<SideVertex> moves = side_vertices(piece, g.nu, g.nv);
+  if (moves.empty()) return;
+  const auto span = spans_needed(moves);
   std::array<Grid, 4> edge;
   for (int side = 0; side < 4; ++side) {
-    const int T = piece.edges[side].T;
-    if (T > 0)
-      dice_vertices(edge_piece(piece, side), along_u(side) ? T : 0, along_u(side) ? 0 : T,
-                    edge[side]);
+    if (span[side].first > span[side].second) continue;
+    Piece e = piece;
+    e.range = lattice_span(piece, side, span[side].first, span[side].second);
+    e.edges = PieceEdges{};
+    dice_vertices(e, span_nu(side, span[side]), span_nv(side, span[side]), edge[side]);
   }
-  for (const SideVertex& sv : side_vertices(piece, g.nu, g.nv)) set_vertex(g, edge[sv.side], sv);
+  for (SideVertex sv : moves) {
+    sv.k -= span[sv.side].first;
+    set_vertex(g, edge[sv.side], sv);
+  }
 }
 
 void stitch_positions(const Piece& piece, const Shape& key, int nu, int nv, std::vector<Vec3>& P) {
+  const std::vector<SideVertex> moves = side_vertices(piece, nu, nv);
+  if (moves.empty()) return;
+  const auto span = spans_needed(moves);
   std::array<SurfaceSamples, 4> edge;
-  for (int side = 0; side < 4; ++side) {
-    const int T = piece.edges[side].T;
-    if (T > 0)
-      key.eval(edge_piece(piece, side).range, along_u(side) ? T : 0, along_u(side) ? 0 : T,
-               edge[side]);
-  }
-  for (const SideVertex& sv : side_vertices(piece, nu, nv))
-    set_from(P, static_cast<size_t>(sv.grid_index), edge[sv.side].P, sv.k);
+  for (int side = 0; side < 4; ++side)
+    if (span[side].first <= span[side].second)
+      key.eval(lattice_span(piece, side, span[side].first, span[side].second),
+               span_nu(side, span[side]), span_nv(side, span[side]), edge[side]);
+  for (const SideVertex& sv : moves)
+    set_from(P, static_cast<size_t>(sv.grid_index), edge[sv.side].P, sv.k - span[sv.side].first);
 }
 
 }  // namespace reyes
