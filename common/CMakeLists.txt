@@ -42,6 +42,7 @@ add_library(reyes_core STATIC
   rib/builder_textures.cpp
   rib/scene_folder.cpp
   rib/builder_motion.cpp
+  rib/request_kinds.cpp
   rib/builder_nurbs.cpp
   rib/builder_curves.cpp
   rib/builder_subdiv.cpp

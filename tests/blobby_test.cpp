@@ -191,6 +191,23 @@ TEST(Blobby, EllipsoidSilhouetteHasTheAnalyticRadius) {
   EXPECT_FLOAT_EQ(pixel(out.frame.image, 100, 100 - 48, 3), 0.0f);  // just outside
 }
 
+TEST(Blobby, MovesUnderAMovingTransform) {
+  // Polygonized once and carried by the transform: 40 pixels across the image plane over the
+  // shutter, the same area, blurred, and its sweep reaching 40 pixels further.
+  const std::string blob = "Blobby 1 [1001 0] [" + matrix(100) + "] [\"\"]";
+  const FrameImage still = render_text(scene(blob)).frame.image;
+  const FrameImage moved =
+      render_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\nTranslate -20 0 0\n"
+                                          "Translate 20 0 0\nMotionEnd\n" +
+                                          blob))
+          .frame.image;
+  EXPECT_NEAR(coverage(moved) / coverage(still), 1.0, 0.01);
+  const double r = 100 * kIsoRadius;
+  EXPECT_GT(pixel(moved, int(100 + 20 + r - 2), 100, 3), 0.0f);  // covered at the end only
+  EXPECT_LT(pixel(moved, int(100 + 20 + r - 2), 100, 3), 0.5f);
+  EXPECT_FLOAT_EQ(pixel(still, int(100 + 20 + r - 2), 100, 3), 0.0f);
+}
+
 TEST(Blobby, NonUniformEllipsoidIsAnEllipse) {
   // Scale 120 x 60 (x, y): an ellipse of semi-axes 120 r and 60 r.
   std::string m = "120 0 0 0  0 60 0 0  0 0 80 0  0 0 0 1";

@@ -277,6 +277,33 @@ TEST(TeapotTest, SilhouetteHasTheTeapotsExtentAndOrientation) {
   EXPECT_NEAR(mean_row(x1), 50.0 * (3.5 - 2.47), 6.0);
 }
 
+// Pixels partly covered: the blur's.
+int partial_pixels(const FrameImage& im) {
+  int n = 0;
+  for (int y = im.rect().y0; y < im.rect().y1; ++y)
+    for (int x = im.rect().x0; x < im.rect().x1; ++x) {
+      const float a = pixel(im, x, y, 3);
+      n += a > 0.0f && a < 1.0f;
+    }
+  return n;
+}
+
+TEST(TeapotTest, MovesUnderAMovingTransform) {
+  // Half a unit (25 pixels) along x over the shutter, parallel to the image plane: the
+  // orthographic silhouette keeps its area and blurs along x.
+  const std::string moving =
+      "MotionBegin [0 1]\nTranslate 0 0 0\nTranslate 0.5 0 0\nMotionEnd\nGeometry \"teapot\"\n";
+  const FrameImage still = render_text(side_view("Geometry \"teapot\"\n")).frame.image;
+  const FrameImage blurred = render_text("Shutter 0 1\n" + side_view(moving)).frame.image;
+  EXPECT_NEAR(test::coverage(blurred) / test::coverage(still), 1.0, 0.01);
+  EXPECT_GT(partial_pixels(blurred), 5 * partial_pixels(still));
+  int last = -1;  // the spout's tip reaches 25 pixels further
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 400; ++x)
+      if (pixel(blurred, x, y, 3) > 0.0f) last = std::max(last, x);
+  EXPECT_NEAR(last, std::floor(50.0 * (3.434 + 0.5 + 4)), 1.0);
+}
+
 TEST(TeapotTest, UnknownGeometryWarnsWithLocationAndKnownNames) {
   std::vector<std::string> warnings;
   EXPECT_EQ(primitives_of("WorldBegin\nGeometry \"bunny\"\nWorldEnd\n", &warnings), 0u);

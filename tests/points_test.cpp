@@ -96,6 +96,40 @@ TEST(Points, DisksFaceTheCameraWhateverTheOrientation) {
   }
 }
 
+TEST(Points, DisksWithNormalsLieAcrossThem) {
+  // Orthographic view down +z: a disk of radius r whose unit normal is n covers pi r^2 |n.z|
+  // (far enough from the eye that no tilted disk reaches behind it).
+  std::ostringstream normals;
+  double expect = 0;
+  for (int k = 0; k < 49; ++k) {
+    const double tilt = kPi / 180.0 * (k * 1.7);  // 0 .. 82 degrees from the view axis
+    const double ax = std::cos(0.3 * k), ay = std::sin(0.3 * k);  // about various axes
+    normals << ay * std::sin(tilt) << " " << -ax * std::sin(tilt) << " " << -std::cos(tilt) << " ";
+    expect += kPi * 49.0 * std::cos(tilt);
+  }
+  const std::string points = "Points \"P\" [" + lattice() + "] \"constantwidth\" [14] ";
+  auto out = render_text(std::string(kOrtho200) + "WorldBegin\nSurface \"constant\"\n" +
+                         "Translate 0 0 20\n" + points + "\"varying normal N\" [" + normals.str() +
+                         "]\nWorldEnd\n");
+  const double got = coverage(out.frame.image);
+  std::printf("49 tilted disks of diameter 14: coverage %.1f, analytic %.1f (error %.3f%%)\n", got,
+              expect, 100.0 * (got / expect - 1.0));
+  EXPECT_NEAR(got / expect, 1.0, 0.01);
+  // One N for all, 60 degrees from the view: half the area.
+  auto half = render_text(std::string(kOrtho200) + "WorldBegin\nSurface \"constant\"\n" +
+                          "Translate 0 0 20\n" + points +
+                          "\"constant normal N\" [0 0.8660254 -0.5]\nWorldEnd\n");
+  EXPECT_NEAR(coverage(half.frame.image) / (49 * kPi * 49.0), 0.5, 0.01);
+  // Facing away from the eye, one-sided: culled; two-sided: seen.
+  for (const char* sides : {"Sides 1\n", "Sides 2\n"}) {
+    auto away =
+        render_text(std::string(kOrtho200) + "WorldBegin\nSurface \"constant\"\n" + sides +
+                    "Translate 0 0 20\n" + points + "\"constant normal N\" [0 0 1]\nWorldEnd\n");
+    EXPECT_NEAR(coverage(away.frame.image) / (49 * kPi * 49.0), sides[6] == '1' ? 0.0 : 1.0, 0.01)
+        << sides;
+  }
+}
+
 TEST(Points, EachPointsColourReachesItsDisk) {
   std::string rib = std::string(kOrtho200) +
                     "WorldBegin\nSurface \"constant\"\nTranslate 0 0 5\n"

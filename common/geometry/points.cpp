@@ -59,20 +59,60 @@ ShapeVar point_var(const PrimVarInput& in, const std::vector<uint32_t>& order,
   return v;
 }
 
+// Each disk's unit normal in storage order (camera space, as collect_primvars put "N"), or
+// none when the request gives no N. A zero N stays zero: that disk faces the camera.
+std::vector<Vec3> disk_normals(const std::vector<PrimVarInput>& inputs,
+                               const std::vector<uint32_t>& order) {
+  const PrimVarInput* n = find_input(inputs, "N");
+  if (!n || n->components != 3) return {};
+  const bool one = n->decl.cls == StorageClass::Constant;
+  std::vector<Vec3> out(order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    const size_t i = one ? 0 : size_t(order[k]) * 3;
+    const DVec3 v(n->data[i], n->data[i + 1], n->data[i + 2]);
+    const double len = glm::length(v);
+    out[k] = len > 0.0 && std::isfinite(len) ? Vec3(v / len) : Vec3(0.0f);
+  }
+  return out;
+}
+
 }  // namespace
 
-PointsShape::PointsShape(std::vector<Vec3> P, std::vector<float> radius)
-    : ItemBatch(P.size()), P_(std::move(P)), radius_(std::move(radius)) {
+PointsShape::PointsShape(std::vector<Vec3> P, std::vector<float> radius, std::vector<Vec3> normal)
+    : ItemBatch(P.size()),
+      P_(std::move(P)),
+      radius_(std::move(radius)),
+      normal_(std::move(normal)) {
   build_bounds();
 }
 
+void PointsShape::axes(size_t k, Vec3& a, Vec3& b) const {
+  a = b = Vec3(0.0f);
+  if (normal_.empty()) return;
+  const DVec3 n(normal_[k]);
+  if (!(glm::dot(n, n) > 0.0)) return;
+  // Any axis perpendicular to n, then the one that makes (a, b, n) right-handed.
+  const DVec3 helper = std::abs(n.x) < 0.6 ? DVec3(1, 0, 0) : DVec3(0, 1, 0);
+  const DVec3 da = glm::normalize(glm::cross(helper, n));
+  a = Vec3(da * double(radius_[k]));
+  b = Vec3(glm::cross(n, da) * double(radius_[k]));
+}
+
 Box3 PointsShape::item_box(size_t k) const {
-  // The disk lies in the plane z = P.z: no depth extent.
-  const DVec3 c(P_[k]), e(radius_[k], radius_[k], 0.0);
-  Box3 b;
-  b.lo = c - e;
-  b.hi = c + e;
-  return b;
+  // A disk of radius r with unit normal n reaches r sqrt(1 - n_i^2) along axis i; facing the
+  // camera it lies in the plane z = P.z: no depth extent.
+  DVec3 e(radius_[k], radius_[k], 0.0);
+  Vec3 a, b;
+  axes(k, a, b);
+  if (a != Vec3(0.0f)) {
+    const DVec3 n = glm::normalize(DVec3(normal_[k]));
+    for (int i = 0; i < 3; ++i) e[i] = radius_[k] * std::sqrt(std::max(0.0, 1.0 - n[i] * n[i]));
+  }
+  const DVec3 c(P_[k]);
+  Box3 box;
+  box.lo = c - e;
+  box.hi = c + e;
+  return box;
 }
 
 void PointsShape::eval(const ParamRange& r, int nu, int nv, SurfaceSamples& out) const {
@@ -92,8 +132,15 @@ void PointsShape::eval(const ParamRange& r, int nu, int nv, SurfaceSamples& out)
         continue;
       }
       const float rad = radius_[k];
-      out.dPdu[v] = Vec3(2.0f * rad, 0.0f, 0.0f);
-      out.dPdv[v] = Vec3(0.0f, sv * rad, 0.0f);
+      Vec3 a, b;
+      axes(k, a, b);
+      if (a == Vec3(0.0f)) {
+        out.dPdu[v] = Vec3(2.0f * rad, 0.0f, 0.0f);
+        out.dPdv[v] = Vec3(0.0f, sv * rad, 0.0f);
+      } else {  // dPdu x dPdv along N, negated when flip_normal will negate it again
+        out.dPdu[v] = 2.0f * a;
+        out.dPdv[v] = (flip_normal ? -2.0f : 2.0f) * b;
+      }
       out.P[v] =
           P_[k] + (float(i % 2) - 0.5f) * out.dPdu[v] + (float(j) / float(nv) - 0.5f) * out.dPdv[v];
     }
@@ -137,7 +184,8 @@ std::shared_ptr<PointsShape> build_points(const ParamList& params, const Mat4& c
   std::vector<Vec3> centres(P.size());
   for (size_t k = 0; k < P.size(); ++k)
     centres[k] = Vec3(transform_point(camera_from_object, P[order[k]]));
-  auto shape = std::make_shared<PointsShape>(std::move(centres), std::move(radius));
+  auto shape = std::make_shared<PointsShape>(std::move(centres), std::move(radius),
+                                             disk_normals(inputs, order));
   auto items = std::make_shared<BatchItems>(P.size(), 1);
   for (const PrimVarInput& in : inputs)
     if (in.name != "width" && in.name != "constantwidth")

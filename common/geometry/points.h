@@ -1,11 +1,13 @@
 #pragma once
-// RiPoints: camera-facing disks of diameter "width" ("constantwidth", default 1) centred at P.
-// One PointsShape holds every point of a request, an ItemBatch (geometry/item_batch) of one
-// quad per point, so millions cost no grid or shape each. Each disk is cut from its quad per
-// sample by keeps_point (keep value 2), in the quad's unit square (u, v), which shaders see
-// too. The quad lies in the plane of constant depth through P, so it projects to a square and
-// the disk to a circle, under perspective too; it has no depth extent to bound. A given "N"
-// is passed to shaders as N; the disk still faces the camera (its Ng).
+// RiPoints: disks of diameter "width" ("constantwidth", default 1) centred at P. One
+// PointsShape holds every point of a request, an ItemBatch (geometry/item_batch) of one quad
+// per point, so millions cost no grid or shape each. Each disk is cut from its quad per sample
+// by keeps_point (keep value 2), in the quad's unit square (u, v), which shaders see too.
+// Without "N" a disk faces the camera: its quad lies in the plane of constant depth through P,
+// so it projects to a square and the disk to a circle, under perspective too, with no depth
+// extent to bound. With "N" (as PRMan does) each disk lies in the plane through P
+// perpendicular to its N, facing along it (so Sides 1 culls the disks that face away); a
+// zero N leaves that disk facing the camera. N also reaches shaders.
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,8 +18,9 @@ namespace reyes {
 
 class PointsShape : public ItemBatch {
  public:
-  // Camera-space centres and radii, in the order of the splits (batch_split_order).
-  PointsShape(std::vector<Vec3> P, std::vector<float> radius);
+  // Camera-space centres and radii, in the order of the splits (batch_split_order), and
+  // each disk's unit normal (camera space), or none: all face the camera.
+  PointsShape(std::vector<Vec3> P, std::vector<float> radius, std::vector<Vec3> normal = {});
   const char* kind() const override { return "Points"; }
   void eval(const ParamRange& r, int nu, int nv, SurfaceSamples& out) const override;
   // Inside the disk inscribed in a point's unit square.
@@ -30,8 +33,12 @@ class PointsShape : public ItemBatch {
   uint8_t item_keep(size_t k) const override { return radius_[k] > 0.0f ? 2 : 0; }
 
  private:
+  // The disk's two axes (each of its radius' length; zero: it faces the camera).
+  void axes(size_t k, Vec3& a, Vec3& b) const;
+
   std::vector<Vec3> P_;
   std::vector<float> radius_;
+  std::vector<Vec3> normal_;  // empty: every disk faces the camera
 };
 
 // The shape of a Points request, or null when it has no points. Per-point variables are

@@ -111,6 +111,20 @@ std::shared_ptr<Shape> blobby_shape(const BlobbyMesh& m, const std::vector<PrimV
   return shape;
 }
 
+// The mesh carried by a transform (camera space to camera space): positions, and normals by
+// the inverse transpose.
+BlobbyMesh moved(const BlobbyMesh& m, const Mat4& by) {
+  BlobbyMesh out = m;
+  const Mat4 inverse = glm::inverse(by);
+  for (DVec3& p : out.P) p = transform_point(by, p);
+  for (DVec3& n : out.N) {
+    n = transform_normal(inverse, n);
+    const double len = glm::length(n);
+    if (len > 0) n /= len;
+  }
+  return out;
+}
+
 std::vector<std::string> take_strings(const RibRequest& req, size_t index) {
   if (index >= req.args.size()) throw SceneError(req.loc, req.name, "expected the strings array");
   const RibValue& v = req.args[index];
@@ -163,9 +177,23 @@ void SceneBuilder::Blobby(const RibRequest& req) {
                         "; docs/LIMITS.md); polygonized in cells of " +
                         std::to_string(mesh.cell * px) + " pixels instead");
   if (mesh.polygons.empty()) return;
-  add_shapes(
-      {blobby_shape(mesh, inputs, glm::determinant(gs.ctm) < 0, gs.attrs->orientation_inside)},
-      req);
+  const bool mirror = glm::determinant(gs.ctm) < 0, inside = gs.attrs->orientation_inside;
+  const std::shared_ptr<Shape> first = blobby_shape(mesh, inputs, mirror, inside);
+  const size_t before = st_->primitives.size();
+  add_shapes({first}, req);
+  if (gs.ctm_keys.size() < 2 || st_->primitives.size() != before + 1) return;
+  // Under a moving transform the mesh (polygonized at the first time key) moves with it, so
+  // every key has the same polygons.
+  ScenePrimitive& p = st_->primitives.back();
+  const Mat4 first_inverse = glm::inverse(gs.ctm_keys[0]);
+  for (size_t k = 0; k < gs.ctm_keys.size(); ++k) {
+    std::shared_ptr<Shape> key =
+        k == 0 ? first
+               : blobby_shape(moved(mesh, gs.ctm_keys[k] * first_inverse), inputs, mirror, inside);
+    key->flip_normal = first->flip_normal;
+    p.keys.push_back(key);
+  }
+  p.times = gs.ctm_times;
 }
 
 }  // namespace reyes

@@ -2,6 +2,7 @@
 // transforms that move under them), Shutter, DepthOfField and GeometricApproximation.
 #include <algorithm>
 
+#include "common/rib/request_kinds.h"
 #include "common/rib/scene_builder.h"
 #include "common/rib/scene_builder_state.h"
 
@@ -67,29 +68,11 @@ void SceneBuilder::MotionEnd(const RibRequest& req) {
   static const std::set<std::string> transforms = {"Translate", "Rotate",          "Scale",
                                                    "Skew",      "ConcatTransform", "Transform",
                                                    "Identity",  "Perspective"};
-  static const std::set<std::string> geometry = {"Sphere",
-                                                 "Cone",
-                                                 "Cylinder",
-                                                 "Hyperboloid",
-                                                 "Paraboloid",
-                                                 "Disk",
-                                                 "Torus",
-                                                 "Polygon",
-                                                 "GeneralPolygon",
-                                                 "PointsPolygons",
-                                                 "PointsGeneralPolygons",
-                                                 "Patch",
-                                                 "PatchMesh",
-                                                 "NuPatch",
-                                                 "SubdivisionMesh",
-                                                 "HierarchicalSubdivisionMesh",
-                                                 "Curves",
-                                                 "Points"};
   if (times.size() == 1) {
     dispatch(block[0]);
   } else if (transforms.count(name)) {
     motion_transform(block, times);
-  } else if (geometry.count(name)) {
+  } else if (is_geometry_request(name)) {
     // Deformation under a moving transform: the transform is taken at the block's times.
     const auto& gs = st_->top();
     std::vector<Mat4> ctms;

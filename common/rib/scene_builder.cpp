@@ -4,6 +4,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "common/rib/parser.h"
+#include "common/rib/request_kinds.h"
 #include "common/rib/scene_builder_state.h"
 #include "common/rib/tokenizer.h"
 #include "common/shading/shader_library.h"
@@ -245,13 +246,6 @@ bool is_transform_request(const std::string& n) {
   return n == "Translate" || n == "Rotate" || n == "Scale" || n == "Skew" ||
          n == "ConcatTransform" || n == "Transform" || n == "Identity" || n == "Perspective" ||
          n == "CoordSysTransform";
-}
-bool is_geometry_request(const std::string& n) {
-  return n == "Sphere" || n == "Cone" || n == "Cylinder" || n == "Hyperboloid" ||
-         n == "Paraboloid" || n == "Disk" || n == "Torus" || n == "Polygon" ||
-         n == "GeneralPolygon" || n == "PointsPolygons" || n == "PointsGeneralPolygons" ||
-         n == "Patch" || n == "PatchMesh" || n == "NuPatch" || n == "SubdivisionMesh" ||
-         n == "HierarchicalSubdivisionMesh" || n == "Curves" || n == "Points";
 }
 }  // namespace
 
