@@ -70,6 +70,39 @@ TEST(Determinism, SameBytesForAnyBucketSizeAndThreadCount) {
     }
 }
 
+// Occlusion culling skips only pieces every sample in their reach already hides: the bytes
+// (colour and depth) are those of splitting and dicing everything, opaque or not (the
+// cylinder is half transparent: the A-buffer's cull depth), moving and through a lens.
+TEST(Determinism, OcclusionCullingChangesNoByte) {
+  std::string moving = kScene;
+  const std::string sphere = "  Sphere 1 -1 1 360";
+  moving.replace(
+      moving.find(sphere), sphere.size(),
+      "  MotionBegin [0 1]\n  Translate 0 0 0\n  Translate 0.6 0 0.3\n  MotionEnd\n" + sphere);
+  // Two planes crossing at a shallow angle, each in front over half the frame: a piece is
+  // hidden only where the other is nearer everywhere it reaches.
+  const std::string crossing =
+      "Format 96 96 1\nPixelSamples 3 3\nProjection \"perspective\" \"fov\" 40\n"
+      "WorldBegin\nSurface \"constant\"\nColor 1 0 0\n"
+      "Polygon \"P\" [-3 -3 5  3 -3 5  3 3 5  -3 3 5]\nColor 0 0 1\n"
+      "Polygon \"P\" [-3 -3 4.8  3 -3 5.2  3 3 5.2  -3 3 4.8]\nWorldEnd\n";
+  for (const std::string& rib :
+       {std::string(kScene), "Shutter 0 1\nDepthOfField 4 0.5 7\n" + moving, crossing}) {
+    for (int bucket : {16, 7}) {
+      RenderSettings on, off;
+      on.threads = off.threads = 2;
+      on.bucket_size = off.bucket_size = bucket;
+      off.cull_hidden = false;
+      auto a = test::render_text(rib, on), b = test::render_text(rib, off);
+      EXPECT_GT(a.frame.stats.pieces_hidden, 0u) << "bucket " << bucket;
+      EXPECT_EQ(b.frame.stats.pieces_hidden, 0u);
+      EXPECT_LT(a.frame.stats.micropolygons_sampled, b.frame.stats.micropolygons_sampled);
+      EXPECT_EQ(a.frame.image.rgba(), b.frame.image.rgba()) << "bucket " << bucket;
+      EXPECT_EQ(a.frame.image.z(), b.frame.image.z()) << "bucket " << bucket;
+    }
+  }
+}
+
 TEST(Determinism, RenderingTwiceGivesTheSameBytes) {
   auto a = test::render_text(kScene), b = test::render_text(kScene);
   EXPECT_EQ(a.frame.image.rgba(), b.frame.image.rgba());

@@ -20,6 +20,7 @@ void to_proto(const RenderCounters& c, v1::RenderCounters* out) {
   out->set_texture_misses(c.texture_misses);
   out->set_diced_area(c.diced_area);
   out->set_covered_area(c.covered_area);
+  out->set_pieces_hidden(c.pieces_hidden);
 }
 
 RenderCounters from_proto(const v1::RenderCounters& m) {
@@ -39,6 +40,7 @@ RenderCounters from_proto(const v1::RenderCounters& m) {
   c.texture_misses = m.texture_misses();
   c.diced_area = m.diced_area();
   c.covered_area = m.covered_area();
+  c.pieces_hidden = m.pieces_hidden();
   return c;
 }
 

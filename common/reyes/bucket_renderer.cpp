@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "common/reyes/deep_resolve.h"
@@ -26,6 +27,7 @@ void BucketStats::add(const BucketStats& o) {
   fragments_culled += o.fragments_culled;
   eye_culled += o.eye_culled;
   depth_clamped += o.depth_clamped;
+  pieces_hidden += o.pieces_hidden;
   grids_shaded_again += o.grids_shaded_again;
   diced_area += o.diced_area;
   covered_area += o.covered_area;
@@ -42,6 +44,7 @@ RenderCounters BucketStats::counters() const {
   c.micropolygons_sampled = ll(micropolygons_sampled), c.sample_hits = ll(sample_hits);
   c.grids_shaded_again = ll(grids_shaded_again);
   c.diced_area = ll(diced_area), c.covered_area = ll(covered_area);
+  c.pieces_hidden = ll(pieces_hidden);
   c.used_fragments = used_fragments;
   return c;
 }
@@ -89,6 +92,15 @@ bool touches(const Box3& raster, const PixelRect& r) {
   return !(raster.hi.x < r.x0 || raster.hi.y < r.y0 || raster.lo.x >= r.x1 || raster.lo.y >= r.y1);
 }
 
+// The camera depth of the piece's centre (+inf where it is not finite).
+double centre_depth(const Piece& p) {
+  const double u = 0.5 * (p.range.u0 + p.range.u1), v = 0.5 * (p.range.v0 + p.range.v1);
+  SurfaceSamples s;
+  p.prim->shape->eval(ParamRange{u, u, v, v}, 0, 0, s);
+  const double z = s.P.empty() ? NAN : double(s.P[0].z);
+  return std::isfinite(z) ? z : std::numeric_limits<double>::infinity();
+}
+
 void split_piece(const Piece& p, const TessDecision& d, int max_count, std::vector<Piece>& stack,
                  int askers) {
   Piece lo = p, hi = p;
@@ -100,8 +112,10 @@ void split_piece(const Piece& p, const TessDecision& d, int max_count, std::vect
   (split_u ? lo.range.u1 : lo.range.v1) = mid;
   (split_u ? hi.range.u0 : hi.range.v0) = mid;
   split_edges(d.edges, p.range, split_u, mid, max_count, lo.edges, hi.edges);
-  stack.push_back(hi);  // LIFO: `lo` is processed first
-  stack.push_back(lo);
+  // LIFO: the nearer half is processed first, so that what it hides is culled.
+  const bool lo_first = centre_depth(lo) <= centre_depth(hi);
+  stack.push_back(lo_first ? hi : lo);
+  stack.push_back(lo_first ? lo : hi);
 }
 
 // A piece's bound and raster bound: from the frame's split cache, else computed here and
@@ -165,6 +179,10 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
       if (b.empty() || !b.finite()) continue;
       if (!cam.perspective() || b.lo.z >= cam.near_clip()) {
         if (info.raster && !touches(*info.raster, region)) continue;
+        if (info.raster && ctx.cull_hidden && samples.hides(*info.raster)) {
+          ++st.pieces_hidden;  // behind the opaque surfaces this bucket already holds
+          continue;
+        }
       } else if (cam.outside_frustum(b, region)) {
         continue;  // reaches behind the eye, but off to the side of this bucket's view
       }

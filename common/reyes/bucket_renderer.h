@@ -23,6 +23,7 @@ struct BucketStats {
   uint64_t pieces = 0, splits = 0, grids = 0, micropolygons_diced = 0;
   uint64_t micropolygons_sampled = 0, sample_hits = 0, fragments_culled = 0;
   uint64_t eye_culled = 0, depth_clamped = 0;
+  uint64_t pieces_hidden = 0;  // occlusion culled: behind what the bucket's samples hold
   // The lowest primitive index that was eye-culled or depth-clamped (for the warning's
   // file:line; the lowest, so the same one whatever the bucket order).
   uint32_t first_eye_culled = UINT32_MAX, first_depth_clamped = UINT32_MAX;
@@ -42,6 +43,8 @@ struct BucketContext {
   GridCache* grids = nullptr;
   // Pieces' bounds and split decisions shared with the other buckets; optional.
   SplitCache* splits = nullptr;
+  // Occlusion culling (false: every piece is split and diced; the same bytes either way).
+  bool cull_hidden = true;
   // Set by the caller to stop early (another bucket of the frame failed); optional.
   const std::atomic<bool>* cancelled = nullptr;
   // The process's texture layer (common/texture), shared by every thread; optional (nullptr:

@@ -63,6 +63,7 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
           BucketContext ctx;
           ctx.grids = cache;
           ctx.splits = settings.share_splits ? &caches.splits : nullptr;
+          ctx.cull_hidden = settings.cull_hidden;
           ctx.cancelled = &failed;
           ctx.textures = textures;
           ctx.warnings = settings.warnings;

@@ -24,6 +24,9 @@ struct RenderSettings {
   // Pieces' bounds and split decisions made once and shared by the buckets (false: every
   // bucket makes its own; the same bytes either way).
   bool share_splits = true;
+  // Occlusion culling of pieces behind what a bucket already holds (false: none; the same
+  // bytes either way).
+  bool cull_hidden = true;
   // The texture layer of the process (one per render or worker); nullptr: render_frame makes
   // one for the frame.
   TextureLayer* textures = nullptr;

@@ -17,9 +17,11 @@ FrameSetup::FrameSetup(const Scene& scene) {
   cols_ = std::max(1, (area_.width() + cell_ - 1) / cell_);
   rows_ = std::max(1, (area_.height() + cell_ - 1) / cell_);
   cells_.resize(size_t(cols_) * rows_);
+  near_.assign(scene.primitives.size(), 0.0f);
   for (uint32_t i = 0; i < scene.primitives.size(); ++i) {
     const Piece root = root_piece(&scene.primitives[i]);
     Box3 b = piece_bound(root);
+    near_[i] = std::isfinite(b.lo.z) ? static_cast<float>(b.lo.z) : 0.0f;
     if (b.empty() || !b.finite() || b.hi.z < cam.near_clip() || b.lo.z > cam.far_clip()) {
       ++culled_;
       continue;
@@ -61,6 +63,8 @@ std::vector<uint32_t> FrameSetup::candidates(const PixelRect& region) const {
     }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
+  std::stable_sort(out.begin(), out.end(),
+                   [&](uint32_t a, uint32_t b) { return near_[a] < near_[b]; });
   return out;
 }
 

@@ -12,7 +12,9 @@ namespace reyes {
 class FrameSetup {
  public:
   explicit FrameSetup(const Scene& scene);
-  // Indices of primitives whose bound may touch `region`, in scene order.
+  // Indices of primitives whose bound may touch `region`, nearest first (by the near side of
+  // their bounds; then in scene order): the same order in every bucket, and front to back,
+  // so that occlusion culling finds what is hidden.
   std::vector<uint32_t> candidates(const PixelRect& region) const;
   uint32_t seed() const { return seed_; }
   // Primitives culled for the whole frame (behind the camera, outside the image, NaN).
@@ -26,6 +28,7 @@ class FrameSetup {
   int cell_ = 32, cols_ = 1, rows_ = 1;
   std::vector<std::vector<uint32_t>> cells_;
   std::vector<uint32_t> everywhere_;  // straddle the eye plane: no raster bound
+  std::vector<float> near_;           // each primitive's nearest camera depth
   size_t culled_ = 0;
   uint32_t seed_ = 0;
 };

@@ -158,6 +158,23 @@ void SampleBuffer::copy_aov(float* dst, const float* src, bool matte) const {
     std::copy_n(src, aov_floats_, dst);
 }
 
+bool SampleBuffer::hides(const Box3& b) const {
+  if (!depth2_.empty() || solid_filter_) return false;
+  const PixelRect& r = layout_.region;
+  if (b.hi.x < r.x0 || b.hi.y < r.y0 || b.lo.x >= r.x1 || b.lo.y >= r.y1) return false;
+  const int x0 = floor_clamped(b.lo.x, r.x0, r.x1 - 1), x1 = floor_clamped(b.hi.x, r.x0, r.x1 - 1);
+  const int y0 = floor_clamped(b.lo.y, r.y0, r.y1 - 1), y1 = floor_clamped(b.hi.y, r.y0, r.y1 - 1);
+  const float z = static_cast<float>(b.lo.z);
+  if (!(z > -std::numeric_limits<float>::infinity())) return false;
+  const int per = layout_.per_pixel();
+  for (int py = y0; py <= y1; ++py) {
+    const float* d = &depth_[layout_.pixel_base(x0, py)];
+    for (int k = 0, n = (x1 - x0 + 1) * per; k < n; ++k)
+      if (!(d[k] < z)) return false;
+  }
+  return true;
+}
+
 size_t SampleBuffer::memory_bytes() const {
   return x_.capacity() * 2 * sizeof(float) + depth_.capacity() * sizeof(float) +
          (aov_.capacity() + frag_aov_.capacity()) * sizeof(float) +

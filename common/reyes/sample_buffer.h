@@ -121,6 +121,12 @@ class SampleBuffer {
     return depth2_[i] == std::numeric_limits<float>::infinity() ? depth2_[i]
                                                                 : 0.5f * (depth_[i] + depth2_[i]);
   }
+  // Occlusion culling: whether every sample of the pixels the raster box `b` reaches (in the
+  // region) already holds a surface nearer than b.lo.z that hides what lies behind it (the
+  // depth buffer's nearest, or the A-buffer's cull depth), so that nothing within b can be
+  // seen. Always false where a surface behind the nearest matters (a midpoint depth filter)
+  // or surfaces hide nothing while inserted (solids).
+  bool hides(const Box3& b) const;
   const HiderStats& stats() const { return stats_; }
   bool uses_fragments() const { return use_fragments_; }
   // From now on keep fragment lists (a grid turned out not to be opaque: its shader set Oi
