@@ -118,6 +118,23 @@ void split_piece(const Piece& p, const TessDecision& d, int max_count, std::vect
   stack.push_back(lo_first ? lo : hi);
 }
 
+// Skips a piece the bucket's samples hide, keeping the shared caches' counts of the buckets
+// still to ask for what they hold: a grid counts this bucket's pass; a piece to be split is
+// skipped only when no other bucket reaches it (else the buckets would wait for this one to
+// ask for its halves, which it never would), and is split on otherwise (its halves may be
+// skipped in turn).
+bool cull_hidden_piece(BucketContext& ctx, const TessDecision& d, uint32_t index,
+                       const Piece& piece, const Box3& raster) {
+  if (d.action == TessAction::Dice) {
+    if (ctx.grids) ctx.grids->pass(GridCache::key_of(index, piece.range));
+    return true;
+  }
+  const BucketLayout* layout = ctx.splits  ? &ctx.splits->layout()
+                               : ctx.grids ? &ctx.grids->layout()
+                                           : nullptr;
+  return !layout || layout->buckets_touching(raster) <= 1;
+}
+
 // A piece's bound and raster bound: from the frame's split cache, else computed here and
 // kept there for the other buckets that will ask.
 PieceInfo look_up(const Piece& piece, const SplitCache::Key& key, const Camera& cam,
@@ -179,10 +196,6 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
       if (b.empty() || !b.finite()) continue;
       if (!cam.perspective() || b.lo.z >= cam.near_clip()) {
         if (info.raster && !touches(*info.raster, region)) continue;
-        if (info.raster && ctx.cull_hidden && samples.hides(*info.raster)) {
-          ++st.pieces_hidden;  // behind the opaque surfaces this bucket already holds
-          continue;
-        }
       } else if (cam.outside_frustum(b, region)) {
         continue;  // reaches behind the eye, but off to the side of this bucket's view
       }
@@ -196,6 +209,11 @@ Tile render_bucket(const Scene& scene, const FrameSetup& setup, const PixelRect&
         st.first_eye_culled = std::min(st.first_eye_culled, index);
       }
       if (d.action == TessAction::Cull) continue;
+      if (ctx.cull_hidden && info.raster && samples.hides(*info.raster) &&
+          cull_hidden_piece(ctx, d, index, piece, *info.raster)) {
+        ++st.pieces_hidden;  // behind the opaque surfaces this bucket already holds
+        continue;
+      }
       if (d.action != TessAction::Dice) {
         if (++st.splits > static_cast<uint64_t>(opt.limits.max_bucket_splits))
           throw LimitError(prim.loc.str() + ": " + prim.shape->kind() + " needs more than " +

@@ -60,12 +60,26 @@ std::shared_ptr<const Grid> GridCache::find(const Key& k) {
   return g;
 }
 
+void GridCache::pass(const Key& k) {
+  std::lock_guard lock(mu_);
+  if (uses_left_.count(k)) {
+    if (use_locked(k))
+      if (auto it = entries_.find(k); it != entries_.end()) erase_locked(it);
+    return;
+  }
+  ++passed_[k];
+}
+
 bool GridCache::insert(const Key& k, std::shared_ptr<const Grid> g, const Box3* raster) {
   std::lock_guard lock(mu_);
   ++shaded_;
   auto [left, fresh] = uses_left_.try_emplace(k, -1);
   if (fresh && raster) {
-    const int uses = layout_.buckets_touching(*raster);
+    int uses = layout_.buckets_touching(*raster);
+    if (auto p = passed_.find(k); p != passed_.end()) {  // buckets that had no use for it
+      uses = std::max(1, uses - p->second);
+      passed_.erase(p);
+    }
     if (uses > 0) left->second = uses;
   }
   if (!fresh) ++shaded_again_;

@@ -40,6 +40,11 @@ class GridCache {
   // reaches behind the eye). Returns true when this key had been shaded before (the grid
   // was freed, or another thread shaded it at the same time): work done twice.
   bool insert(const Key& k, std::shared_ptr<const Grid> g, const Box3* raster);
+  // A bucket that reached this piece but needs nothing of it (occlusion culled) counts its
+  // use all the same, so the grid leaves when the last bucket that does need it has taken
+  // it; before the grid is shaded, the pass is kept and counted when it is.
+  void pass(const Key& k);
+  const BucketLayout& layout() const { return layout_; }
 
   uint64_t hits() const { return hits_; }
   uint64_t shaded() const { return shaded_; }
@@ -66,6 +71,7 @@ class GridCache {
   // Buckets still to take each key shaded so far (-1: not counted). A key leaves when its
   // count reaches 0; a key shaded again while it is here is counted in shaded_again_.
   std::map<Key, int> uses_left_;
+  std::map<Key, int> passed_;  // buckets that passed a key not shaded yet
   size_t bytes_ = 0, peak_bytes_ = 0;
   std::atomic<uint64_t> hits_{0}, shaded_{0}, shaded_again_{0}, shaded_bytes_{0};
 };
