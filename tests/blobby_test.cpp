@@ -206,6 +206,52 @@ TEST(Blobby, MovesUnderAMovingTransform) {
   EXPECT_GT(pixel(moved, int(100 + 20 + r - 2), 100, 3), 0.0f);  // covered at the end only
   EXPECT_LT(pixel(moved, int(100 + 20 + r - 2), 100, 3), 0.5f);
   EXPECT_FLOAT_EQ(pixel(still, int(100 + 20 + r - 2), 100, 3), 0.0f);
+  // Turning a quarter about the view axis: the keys pair the same polygons (whatever order the
+  // turned mesh would sort into), and each vertex moves along the chord between them, as
+  // motion blur interpolates, so the ellipse at time t is scaled by |(1 - t) + t e^(i 90)|:
+  // its mean area is 2/3 + cos(90)/3 of the still one's.
+  const std::string ellipse = "Blobby 1 [1001 0] [" + matrix(100) + "] [\"\"]";
+  const std::string squashed = "Scale 1 0.5 1\n" + ellipse;
+  const FrameImage flat = render_text(scene(squashed)).frame.image;
+  const FrameImage turned =
+      render_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\nRotate 0 0 0 1\n"
+                                          "Rotate 90 0 0 1\nMotionEnd\n" +
+                                          squashed))
+          .frame.image;
+  EXPECT_NEAR(coverage(turned) / coverage(flat), 2.0 / 3.0, 0.01);
+}
+
+TEST(Blobby, MotionBlockDeformsTheField) {
+  // Two time samples of one blob: moved 40 pixels, the same sweep as a moving transform; grown
+  // by a fifth, the radius grows linearly over the shutter, so the area is pi r^2 times the
+  // mean of (1 + t/5)^2 = 1 + 1/5 + 1/75.
+  const std::string still_blob = "Blobby 1 [1001 0] [" + matrix(100) + "] [\"\"]";
+  const FrameImage still = render_text(scene(still_blob)).frame.image;
+  const FrameImage moved =
+      render_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\nBlobby 1 [1001 0] [" +
+                                          matrix(100, -20) + "] [\"\"]\nBlobby 1 [1001 0] [" +
+                                          matrix(100, 20) + "] [\"\"]\nMotionEnd\n"))
+          .frame.image;
+  EXPECT_NEAR(coverage(moved) / coverage(still), 1.0, 0.01);
+  const double r = 100 * kIsoRadius;
+  EXPECT_GT(pixel(moved, int(100 + 20 + r - 2), 100, 3), 0.0f);  // covered at the end only
+  EXPECT_LT(pixel(moved, int(100 + 20 + r - 2), 100, 3), 0.5f);
+  const FrameImage grown =
+      render_text("Shutter 0 1\n" +
+                  scene("MotionBegin [0 1]\n" + still_blob + "\nBlobby 1 [1001 0] [" + matrix(120) +
+                        "] [\"\"]\nMotionEnd\n"))
+          .frame.image;
+  EXPECT_NEAR(coverage(grown) / coverage(still), 1.0 + 0.2 + 0.04 / 3.0, 0.015);
+  // Samples of different code are an error naming the request.
+  Diagnostics diag;
+  BuildResult bad =
+      test::load_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\n" + still_blob +
+                                              "\nBlobby 1 [1002 0] [0 0 0 1 0 0 0.5 " +
+                                              matrix(100) + "] [\"\"]\nMotionEnd\n"),
+                      diag);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.errors[0].find("same code"), std::string::npos) << bad.errors[0];
+  EXPECT_NE(bad.errors[0].find(":"), std::string::npos);
 }
 
 TEST(Blobby, NonUniformEllipsoidIsAnEllipse) {

@@ -72,31 +72,39 @@ ShapeVar vertex_var(const std::string& name, ParamType type, int components,
   return v;
 }
 
-// The corners (0,0) (1,0) (0,1) (1,1) of each polygon's quad, in the order of the splits.
+// The order of the splits over the mesh's polygons (batch_split_order of their centres).
+// The time keys of a moving Blobby all take the first key's, so that their quads pair up.
+std::vector<uint32_t> quad_order(const BlobbyMesh& m) {
+  std::vector<DVec3> centres;
+  centres.reserve(m.polygons.size());
+  for (const std::array<int, 4>& q : m.polygons) {
+    const int d = q[3] < 0 ? q[2] : q[3];
+    centres.push_back(0.25 * (m.P[q[0]] + m.P[q[1]] + m.P[q[2]] + m.P[d]));
+  }
+  return batch_split_order(centres);
+}
+
+// The corners (0,0) (1,0) (0,1) (1,1) of each polygon's quad, in `order`.
 // `mirror`: the transform flips handedness, which add_shapes undoes by negating dPdu x dPdv,
 // so the loops are wound the other way.
-std::vector<std::array<uint32_t, 4>> blobby_quads(const BlobbyMesh& m, bool mirror) {
-  std::vector<std::array<uint32_t, 4>> quads;
-  std::vector<DVec3> centres;
-  quads.reserve(m.polygons.size());
-  for (std::array<int, 4> q : m.polygons) {
+std::vector<std::array<uint32_t, 4>> blobby_quads(const BlobbyMesh& m, bool mirror,
+                                                  const std::vector<uint32_t>& order) {
+  std::vector<std::array<uint32_t, 4>> quads(order.size());
+  for (size_t k = 0; k < order.size(); ++k) {
+    std::array<int, 4> q = m.polygons[order[k]];
     const int n = q[3] < 0 ? 3 : 4;
     if (mirror) std::reverse(q.begin(), q.begin() + n);
     const uint32_t a = q[0], b = q[1], c = q[2], d = n == 3 ? q[2] : q[3];
-    quads.push_back({a, b, d, c});  // a triangle's last corner collapses onto c
-    centres.push_back(0.25 * (m.P[a] + m.P[b] + m.P[c] + m.P[d]));
+    quads[k] = {a, b, d, c};  // a triangle's last corner collapses onto c
   }
-  const std::vector<uint32_t> order = batch_split_order(centres);
-  std::vector<std::array<uint32_t, 4>> sorted(quads.size());
-  for (size_t k = 0; k < quads.size(); ++k) sorted[k] = quads[order[k]];
-  return sorted;
+  return quads;
 }
 
 // The mesh as one shape: N follows Orientation; vertex and varying variables are blended.
 std::shared_ptr<Shape> blobby_shape(const BlobbyMesh& m, const std::vector<PrimVarInput>& inputs,
-                                    bool mirror, bool inside) {
+                                    bool mirror, bool inside, const std::vector<uint32_t>& order) {
   std::vector<Vec3> P(m.P.begin(), m.P.end());
-  auto shape = std::make_shared<BlobbyQuads>(std::move(P), blobby_quads(m, mirror));
+  auto shape = std::make_shared<BlobbyQuads>(std::move(P), blobby_quads(m, mirror, order));
   auto items = std::make_shared<BatchItems>(m.P.size(), 1);
   std::vector<float> N(m.N.size() * 3);
   for (size_t v = 0; v < m.N.size(); ++v)
@@ -125,6 +133,59 @@ BlobbyMesh moved(const BlobbyMesh& m, const Mat4& by) {
   return out;
 }
 
+// Whether two fields have the same instructions (each one's opcode, operands and leaf): the
+// time samples of one moving Blobby.
+bool same_code(const BlobbyField& a, const BlobbyField& b) {
+  if (a.code().size() != b.code().size() || a.leaves() != b.leaves()) return false;
+  for (size_t i = 0; i < a.code().size(); ++i) {
+    const BlobInstr &x = a.code()[i], &y = b.code()[i];
+    if (x.op != y.op || x.args != y.args || x.leaf != y.leaf) return false;
+  }
+  return true;
+}
+
+// The mesh of field `from` moved onto the surface of `to` (a later time sample of the same
+// Blobby): each vertex first goes where its leaves' own transforms take it (weighted by
+// their fields there, so a blob that only moves is carried exactly), then a few Newton
+// steps along the gradient put it on the 0.5 surface of `to`; normals come from that
+// gradient. The polygons stay the first key's, as motion blur needs.
+BlobbyMesh conformed(const BlobbyMesh& m, const BlobbyField& from, const BlobbyField& to) {
+  std::vector<Mat4> carry(static_cast<size_t>(std::max(0, from.leaves())), Mat4(1.0));
+  for (size_t i = 0; i < from.code().size(); ++i) {
+    const BlobInstr& a = from.code()[i];
+    if (a.leaf >= 0 && (a.op == kBlobEllipsoid || a.op == kBlobSegment))
+      carry[a.leaf] = glm::inverse(to.code()[i].blob_from_camera) * a.blob_from_camera;
+  }
+  BlobbyMesh out = m;
+  const double most_step = 4.0 * m.cell;  // a step past this would leave the vertex's region
+  for (size_t v = 0; v < m.P.size(); ++v) {
+    DVec3 guess(0.0);
+    double sum = 0;
+    for (uint32_t w = m.weight_start[v]; w < m.weight_start[v + 1]; ++w) {
+      const auto [leaf, f] = m.weights[w];
+      if (!(f > 0) || leaf < 0 || size_t(leaf) >= carry.size()) continue;
+      guess += double(f) * transform_point(carry[leaf], m.P[v]);
+      sum += f;
+    }
+    DVec3 p = sum > 0 ? guess / sum : m.P[v];
+    DVec3 gradient(0.0);
+    for (int it = 0; it < 4; ++it) {
+      const BlobSample s = to.sample(p);
+      gradient = s.gradient;
+      const double g2 = glm::dot(gradient, gradient);
+      if (!(g2 > 0)) break;
+      DVec3 step = (s.value - 0.5) / g2 * gradient;
+      const double len = glm::length(step);
+      if (len > most_step) step *= most_step / len;
+      p -= step;
+    }
+    out.P[v] = p;
+    const double g = glm::length(gradient);
+    if (g > 0) out.N[v] = -gradient / g;  // outward: against the gradient
+  }
+  return out;
+}
+
 std::vector<std::string> take_strings(const RibRequest& req, size_t index) {
   if (index >= req.args.size()) throw SceneError(req.loc, req.name, "expected the strings array");
   const RibValue& v = req.args[index];
@@ -148,11 +209,24 @@ BlobbyField read_field(const RibRequest& req, const Mat4& camera_from_object, in
 
 }  // namespace
 
-void SceneBuilder::Blobby(const RibRequest& req) {
+void SceneBuilder::Blobby(const RibRequest& req) { motion_blobby({req}, {}); }
+
+void SceneBuilder::motion_blobby(const std::vector<RibRequest>& reqs,
+                                 const std::vector<float>& times) {
+  const RibRequest& req = reqs[0];
   if (!st_->in_world) throw SceneError(req.loc, req.name, "geometry outside WorldBegin/WorldEnd");
   const auto& gs = st_->top();
   int nleaf = 0;
-  const BlobbyField field = read_field(req, gs.ctm, nleaf);
+  std::vector<BlobbyField> fields;
+  for (const RibRequest& r : reqs) {
+    int n = 0;
+    fields.push_back(read_field(r, gs.ctm, n));
+    if (fields.size() == 1) nleaf = n;
+    if (!same_code(fields.front(), fields.back()) || n != nleaf)
+      throw SceneError(r.loc, r.name,
+                       "the time samples of a moving Blobby must have the same code and leaves");
+  }
+  const BlobbyField& field = fields.front();
   ClassCounts counts;  // uniform: one for the whole blobby; the rest one per leaf
   counts.varying = counts.vertex = counts.facevarying = static_cast<size_t>(nleaf);
   const std::vector<PrimVarInput> inputs =
@@ -167,8 +241,8 @@ void SceneBuilder::Blobby(const RibRequest& req) {
   const double cell_px =
       cell_pixels(field.smallest_leaf() * px, std::max(1e-6, double(gs.attrs->shading_rate)));
   const int64_t max_cells = st_->options.limits.blobby_cells;
-  const BlobbyMesh mesh = polygonize_blobby(field, cell_px / px, max_cells,
-                                            std::any_of(inputs.begin(), inputs.end(), blended));
+  const bool weights = reqs.size() > 1 || std::any_of(inputs.begin(), inputs.end(), blended);
+  const BlobbyMesh mesh = polygonize_blobby(field, cell_px / px, max_cells, weights);
   if (mesh.wanted_cells > mesh.cells)
     diag_.warn_once("blobby-cells/" + req.loc.str(),
                     req.loc.str() + ": Blobby: cells of " + std::to_string(cell_px) +
@@ -178,22 +252,32 @@ void SceneBuilder::Blobby(const RibRequest& req) {
                         std::to_string(mesh.cell * px) + " pixels instead");
   if (mesh.polygons.empty()) return;
   const bool mirror = glm::determinant(gs.ctm) < 0, inside = gs.attrs->orientation_inside;
-  const std::shared_ptr<Shape> first = blobby_shape(mesh, inputs, mirror, inside);
+  const std::vector<uint32_t> order = quad_order(mesh);
+  const std::shared_ptr<Shape> first = blobby_shape(mesh, inputs, mirror, inside, order);
   const size_t before = st_->primitives.size();
   add_shapes({first}, req);
-  if (gs.ctm_keys.size() < 2 || st_->primitives.size() != before + 1) return;
-  // Under a moving transform the mesh (polygonized at the first time key) moves with it, so
-  // every key has the same polygons.
+  if (st_->primitives.size() != before + 1) return;
+  // Every time key shares the polygons of the first: a motion block's fields move the first
+  // key's mesh onto their own surfaces; a moving transform carries it.
+  std::vector<BlobbyMesh> keys;
+  std::vector<float> key_times = times;
+  if (reqs.size() > 1) {
+    for (size_t k = 1; k < fields.size(); ++k) keys.push_back(conformed(mesh, field, fields[k]));
+  } else if (gs.ctm_keys.size() >= 2) {
+    const Mat4 first_inverse = glm::inverse(gs.ctm_keys[0]);
+    for (size_t k = 1; k < gs.ctm_keys.size(); ++k)
+      keys.push_back(moved(mesh, gs.ctm_keys[k] * first_inverse));
+    key_times = gs.ctm_times;
+  }
+  if (keys.empty()) return;
   ScenePrimitive& p = st_->primitives.back();
-  const Mat4 first_inverse = glm::inverse(gs.ctm_keys[0]);
-  for (size_t k = 0; k < gs.ctm_keys.size(); ++k) {
-    std::shared_ptr<Shape> key =
-        k == 0 ? first
-               : blobby_shape(moved(mesh, gs.ctm_keys[k] * first_inverse), inputs, mirror, inside);
+  p.keys.push_back(first);
+  for (const BlobbyMesh& m : keys) {
+    std::shared_ptr<Shape> key = blobby_shape(m, inputs, mirror, inside, order);
     key->flip_normal = first->flip_normal;
     p.keys.push_back(key);
   }
-  p.times = gs.ctm_times;
+  p.times = key_times;
 }
 
 }  // namespace reyes

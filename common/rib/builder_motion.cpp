@@ -72,6 +72,8 @@ void SceneBuilder::MotionEnd(const RibRequest& req) {
     dispatch(block[0]);
   } else if (transforms.count(name)) {
     motion_transform(block, times);
+  } else if (name == "Blobby") {
+    motion_blobby(block, times);
   } else if (is_geometry_request(name)) {
     // Deformation under a moving transform: the transform is taken at the block's times.
     const auto& gs = st_->top();

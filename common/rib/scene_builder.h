@@ -115,6 +115,10 @@ class SceneBuilder : public RibTarget {
   void motion_geometry(const std::vector<RibRequest>& reqs, const std::vector<float>& times,
                        const std::vector<Mat4>& ctms);
   void motion_transform(const std::vector<RibRequest>& reqs, const std::vector<float>& times);
+  // A Blobby, or the time samples of a moving one (the requests of a motion block at `times`,
+  // with the same code): polygonized once, at the first, and that mesh moved onto each
+  // sample's surface (or carried by a moving transform).
+  void motion_blobby(const std::vector<RibRequest>& reqs, const std::vector<float>& times);
   void record_error(const std::string& message);
   // `v` held to [lo, hi]; outside, it is clamped with a warning naming `what` and where.
   double clamp_with_warning(const RibRequest& req, const std::string& what, double v, double lo,
