@@ -191,16 +191,22 @@ TEST(Blobby, EllipsoidSilhouetteHasTheAnalyticRadius) {
   EXPECT_FLOAT_EQ(pixel(out.frame.image, 100, 100 - 48, 3), 0.0f);  // just outside
 }
 
+// One ellipsoid blob with the matrix `m`.
+std::string blob_of(const std::string& m) { return "Blobby 1 [1001 0] [" + m + "] [\"\"]\n"; }
+
+// A frame with the shutter open over [0, 1] of `motion` (a motion block's requests) and then
+// `body`.
+FrameImage moving(const std::string& motion, const std::string& body = "") {
+  return render_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\n" + motion + "MotionEnd\n" + body))
+      .frame.image;
+}
+
 TEST(Blobby, MovesUnderAMovingTransform) {
   // Polygonized once and carried by the transform: 40 pixels across the image plane over the
   // shutter, the same area, blurred, and its sweep reaching 40 pixels further.
-  const std::string blob = "Blobby 1 [1001 0] [" + matrix(100) + "] [\"\"]";
+  const std::string blob = blob_of(matrix(100));
   const FrameImage still = render_text(scene(blob)).frame.image;
-  const FrameImage moved =
-      render_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\nTranslate -20 0 0\n"
-                                          "Translate 20 0 0\nMotionEnd\n" +
-                                          blob))
-          .frame.image;
+  const FrameImage moved = moving("Translate -20 0 0\nTranslate 20 0 0\n", blob);
   EXPECT_NEAR(coverage(moved) / coverage(still), 1.0, 0.01);
   const double r = 100 * kIsoRadius;
   EXPECT_GT(pixel(moved, int(100 + 20 + r - 2), 100, 3), 0.0f);  // covered at the end only
@@ -210,14 +216,9 @@ TEST(Blobby, MovesUnderAMovingTransform) {
   // turned mesh would sort into), and each vertex moves along the chord between them, as
   // motion blur interpolates, so the ellipse at time t is scaled by |(1 - t) + t e^(i 90)|:
   // its mean area is 2/3 + cos(90)/3 of the still one's.
-  const std::string ellipse = "Blobby 1 [1001 0] [" + matrix(100) + "] [\"\"]";
-  const std::string squashed = "Scale 1 0.5 1\n" + ellipse;
+  const std::string squashed = "Scale 1 0.5 1\n" + blob;
   const FrameImage flat = render_text(scene(squashed)).frame.image;
-  const FrameImage turned =
-      render_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\nRotate 0 0 0 1\n"
-                                          "Rotate 90 0 0 1\nMotionEnd\n" +
-                                          squashed))
-          .frame.image;
+  const FrameImage turned = moving("Rotate 0 0 0 1\nRotate 90 0 0 1\n", squashed);
   EXPECT_NEAR(coverage(turned) / coverage(flat), 2.0 / 3.0, 0.01);
 }
 
@@ -225,30 +226,21 @@ TEST(Blobby, MotionBlockDeformsTheField) {
   // Two time samples of one blob: moved 40 pixels, the same sweep as a moving transform; grown
   // by a fifth, the radius grows linearly over the shutter, so the area is pi r^2 times the
   // mean of (1 + t/5)^2 = 1 + 1/5 + 1/75.
-  const std::string still_blob = "Blobby 1 [1001 0] [" + matrix(100) + "] [\"\"]";
+  const std::string still_blob = blob_of(matrix(100));
   const FrameImage still = render_text(scene(still_blob)).frame.image;
-  const FrameImage moved =
-      render_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\nBlobby 1 [1001 0] [" +
-                                          matrix(100, -20) + "] [\"\"]\nBlobby 1 [1001 0] [" +
-                                          matrix(100, 20) + "] [\"\"]\nMotionEnd\n"))
-          .frame.image;
+  const FrameImage moved = moving(blob_of(matrix(100, -20)) + blob_of(matrix(100, 20)));
   EXPECT_NEAR(coverage(moved) / coverage(still), 1.0, 0.01);
   const double r = 100 * kIsoRadius;
   EXPECT_GT(pixel(moved, int(100 + 20 + r - 2), 100, 3), 0.0f);  // covered at the end only
   EXPECT_LT(pixel(moved, int(100 + 20 + r - 2), 100, 3), 0.5f);
-  const FrameImage grown =
-      render_text("Shutter 0 1\n" +
-                  scene("MotionBegin [0 1]\n" + still_blob + "\nBlobby 1 [1001 0] [" + matrix(120) +
-                        "] [\"\"]\nMotionEnd\n"))
-          .frame.image;
+  const FrameImage grown = moving(still_blob + blob_of(matrix(120)));
   EXPECT_NEAR(coverage(grown) / coverage(still), 1.0 + 0.2 + 0.04 / 3.0, 0.015);
   // Samples of different code are an error naming the request.
   Diagnostics diag;
-  BuildResult bad =
-      test::load_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\n" + still_blob +
-                                              "\nBlobby 1 [1002 0] [0 0 0 1 0 0 0.5 " +
-                                              matrix(100) + "] [\"\"]\nMotionEnd\n"),
-                      diag);
+  BuildResult bad = test::load_text("Shutter 0 1\n" + scene("MotionBegin [0 1]\n" + still_blob +
+                                                            "Blobby 1 [1002 0] [0 0 0 1 0 0 0.5 " +
+                                                            matrix(100) + "] [\"\"]\nMotionEnd\n"),
+                                    diag);
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.errors[0].find("same code"), std::string::npos) << bad.errors[0];
   EXPECT_NE(bad.errors[0].find(":"), std::string::npos);
