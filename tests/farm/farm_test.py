@@ -1061,31 +1061,52 @@ def test_wrong_version_is_refused(root, ref):
     assert r.returncode != 0 and "cannot listen on" in r.stdout + r.stderr, (r.returncode, r.stdout, r.stderr)
 
 
+# LeakSanitizer's own failure, not a leak: its exit-time thread stop crashes at random on a
+# loaded machine ("Tracer caught signal 11", google/sanitizers#1353). A leak is reported as
+# "detected memory leaks" and still fails.
+LSAN_TRACER_CRASH = "LeakSanitizer has encountered a fatal error"
+
+
+def run_one(name, fn, root, *args):
+    """Runs fn(root, *args), then ends its processes and fails on sanitizer reports in their
+    logs. Returns None, or the failure's text."""
+    os.makedirs(root)
+    try:
+        fn(root, *args)
+        stop_all()  # flush the processes' logs, then look for sanitizer reports
+        for log in sorted(os.listdir(root)):
+            if log.endswith(".log"):
+                check_sanitizers(open(os.path.join(root, log), errors="replace").read(), log)
+        return None
+    except Exception as e:  # report, clean up, go on
+        return str(e) or repr(e)
+    finally:
+        stop_all()
+
+
 def run_tests(tests, top, *args):
-    """Runs each (name, fn) as fn(root, *args) in its own folder under top: reports ok or FAIL
-    (with the tails of its logs), fails on sanitizer reports in the logs, and ends every
-    process started. Returns the number that failed."""
+    """Runs each (name, fn) in its own folder under top: reports ok or FAIL (with the tails of
+    its logs). A test that failed only because LeakSanitizer itself crashed runs once more.
+    Returns the number that failed."""
     failed = 0
     for name, fn in tests:
-        root = os.path.join(top, name)
-        os.makedirs(root)
         t0 = time.time()
-        try:
-            fn(root, *args)
-            stop_all()  # flush the processes' logs, then look for sanitizer reports
-            for log in sorted(os.listdir(root)):
-                if log.endswith(".log"):
-                    check_sanitizers(open(os.path.join(root, log), errors="replace").read(), log)
+        root = os.path.join(top, name)
+        error = run_one(name, fn, root, *args)
+        if error and LSAN_TRACER_CRASH in error and "detected memory leaks" not in error:
+            print(f"again: {name}: LeakSanitizer crashed, not a leak (google/sanitizers#1353)",
+                  flush=True)
+            root = os.path.join(top, name + "-again")
+            error = run_one(name, fn, root, *args)
+        if not error:
             print(f"ok: {name} ({time.time() - t0:.1f}s)", flush=True)
-        except Exception as e:  # report, clean up, go on
-            failed += 1
-            print(f"FAIL: {name}: {e}", flush=True)
-            for log in sorted(os.listdir(root)):
-                if log.endswith(".log"):
-                    print(f"--- {log} (tail)")
-                    print("".join(open(os.path.join(root, log)).readlines()[-15:]))
-        finally:
-            stop_all()
+            continue
+        failed += 1
+        print(f"FAIL: {name}: {error}", flush=True)
+        for log in sorted(os.listdir(root)):
+            if log.endswith(".log"):
+                print(f"--- {log} (tail)")
+                print("".join(open(os.path.join(root, log)).readlines()[-15:]))
     return failed
 
 
