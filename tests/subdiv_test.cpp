@@ -223,9 +223,11 @@ TEST(Subdiv, RegularRegionRendersLikeTheBSplinePatchMesh) {
   const std::string light =
       "LightSource \"distantlight\" 1 \"from\" [1 2 -3] \"to\" [0 0 0]\nSurface \"matte\"\n";
   auto subd = test::render_text(kLitView + world(light + grid_mesh(6, 6, "")));
-  auto patches = test::render_text(kLitView + world(light + "Basis \"b-spline\" 1 \"b-spline\" 1\n"
-                                             "PatchMesh \"bicubic\" 6 \"nonperiodic\" 6 "
-                                             "\"nonperiodic\" \"P\" [" + points.str() + "]"));
+  auto patches = test::render_text(kLitView + world(light +
+                                                    "Basis \"b-spline\" 1 \"b-spline\" 1\n"
+                                                    "PatchMesh \"bicubic\" 6 \"nonperiodic\" 6 "
+                                                    "\"nonperiodic\" \"P\" [" +
+                                                    points.str() + "]"));
   EXPECT_GT(test::pixel(subd.frame.image, 64, 64, 3), 0.99f);
   RecordProperty("rmse", sci(rmse(subd.frame.image, patches.frame.image)));
   EXPECT_LT(rmse(subd.frame.image, patches.frame.image), 2e-3);
@@ -278,16 +280,17 @@ TEST(Subdiv, CubeLimitLiesBetweenItsFaceCentresAndCorners) {
     rmax = std::max(rmax, glm::length(q));
     cmax = std::max({cmax, std::abs(q.x), std::abs(q.y), std::abs(q.z)});
   }
-  EXPECT_LE(cmax, face + 1e-6);              // inside the cage, no farther than a face centre
-  EXPECT_GE(rmin, face - 1e-6);              // outside the sphere through the face centres
+  EXPECT_LE(cmax, face + 1e-6);  // inside the cage, no farther than a face centre
+  EXPECT_GE(rmin, face - 1e-6);  // outside the sphere through the face centres
   // Inside the sphere through the corners' limits; the Gregory end caps around the corners
   // approximate the limit there, within 1e-5.
   EXPECT_LE(rmax, std::sqrt(0.75) + 1e-5);
 }
 
 TEST(Subdiv, SharpCreaseIsTheBSplineOfItsVertices) {
-  Shapes shapes = shapes_of(grid_mesh(7, 5, "[\"crease\" \"interpolateboundary\"] [7 1 0 0] "
-                                            "[14 15 16 17 18 19 20] [10]"));
+  Shapes shapes = shapes_of(grid_mesh(7, 5,
+                                      "[\"crease\" \"interpolateboundary\"] [7 1 0 0] "
+                                      "[14 15 16 17 18 19 20] [10]"));
   int on_crease = 0;
   double worst = 0;
   for (const DVec3& p : samples(shapes, 16)) {
@@ -352,8 +355,9 @@ TEST(Subdiv, InterpolateBoundaryFollowsTheBoundaryBSpline) {
 TEST(Subdiv, EdgeOnlyBoundaryLeavesCornersSmooth) {
   Shapes shapes = shapes_of(grid_mesh(5, 5, "[\"interpolateboundary\"] [1 0] [2] []"));
   // The corner follows the crease rule along its two boundary edges: (P- + 4 P + P+) / 6.
-  DVec3 corner = (DVec3(1, 0, height(1, 0)) + 4.0 * DVec3(0, 0, height(0, 0)) +
-                  DVec3(0, 1, height(0, 1))) / 6.0;
+  DVec3 corner =
+      (DVec3(1, 0, height(1, 0)) + 4.0 * DVec3(0, 0, height(0, 0)) + DVec3(0, 1, height(0, 1))) /
+      6.0;
   EXPECT_LT(nearest_point(shapes, corner), 1e-6);
 }
 
@@ -380,8 +384,8 @@ double distance_from_P(const Shape& s, const ShapeVar& var, int n) {
   eval_shape_var(var, ParamRange{}, n, n, v.data());
   double worst = 0;
   for (size_t k = 0; k < ss.P.size(); ++k)
-    worst = std::max(worst,
-                     glm::length(DVec3(ss.P[k]) - DVec3(v[3 * k], v[3 * k + 1], v[3 * k + 2])));
+    worst =
+        std::max(worst, glm::length(DVec3(ss.P[k]) - DVec3(v[3 * k], v[3 * k + 1], v[3 * k + 2])));
   return worst;
 }
 
@@ -524,10 +528,11 @@ TEST(Subdiv, CreasedLoopMeshRendersAtSplitLimits) {
   const std::string rib =
       "Format 96 72 1\nProjection \"perspective\" \"fov\" 50\nTranslate 0 0 3\n"
       "Rotate -25 1 0 0\nRotate -30 0 1 0\n" +
-      world("SubdivisionMesh \"loop\" [3 3 3 3 3 3 3 3] "
-            "[0 1 2 0 2 3 0 3 4 0 4 1 5 2 1 5 3 2 5 4 3 5 1 4] [\"crease\" \"crease\"] "
-            "[5 1 5 1] [1 2 3 4 1 0 1 5 3 0] [4 2] "
-            "\"P\" [0 1.414 0 1 0 1 -1 0 1 -1 0 -1 1 0 -1 0 -1.414 0]");
+      world(
+          "SubdivisionMesh \"loop\" [3 3 3 3 3 3 3 3] "
+          "[0 1 2 0 2 3 0 3 4 0 4 1 5 2 1 5 3 2 5 4 3 5 1 4] [\"crease\" \"crease\"] "
+          "[5 1 5 1] [1 2 3 4 1 0 1 5 3 0] [4 2] "
+          "\"P\" [0 1.414 0 1 0 1 -1 0 1 -1 0 -1 1 0 -1 0 -1.414 0]");
   auto out = test::render_text(rib);
   ASSERT_TRUE(out.built.ok());
   EXPECT_EQ(test::pixel(out.frame.image, 48, 36, 3), 1.0f);
@@ -537,17 +542,19 @@ TEST(Subdiv, CreasedLoopMeshRendersAtSplitLimits) {
 TEST(Subdiv, BilinearSchemeIsBilinearOverEachFace) {
   // The bilinear limit over each (sub-)face is the bilinear interpolation of its corners,
   // as varying variables are; so P and a varying copy of it agree everywhere.
-  Shapes shapes = shapes_of(pentagon_mesh(
-      "bilinear", "\"varying point Pv\" [0 0 0  1 0 0.2  1.3 1 0  0.5 1.6 0.3  -0.3 1 0  "
-                  "2 0 0  2.3 1 0.1  -1 1.6 0.2 -1 0 0]"));
+  Shapes shapes = shapes_of(
+      pentagon_mesh("bilinear",
+                    "\"varying point Pv\" [0 0 0  1 0 0.2  1.3 1 0  0.5 1.6 0.3  -0.3 1 0  "
+                    "2 0 0  2.3 1 0.1  -1 1.6 0.2 -1 0 0]"));
   ASSERT_EQ(shapes.size(), 7u);  // five sub-faces of the pentagon and two quads
   for (const auto& s : shapes) EXPECT_LT(distance_from_P(*s, s->vars[0], 4), 1e-6);
 }
 
 TEST(Subdiv, UniformAndFaceVaryingValuesBelongToTheirFaces) {
-  Shapes shapes = shapes_of(pentagon_mesh(
-      "catmull-clark", "\"uniform float id\" [10 20 30] \"facevarying float fv\" "
-                       "[1 1 1 1 1  2 2 2 2  3 3 3 3]"));
+  Shapes shapes =
+      shapes_of(pentagon_mesh("catmull-clark",
+                              "\"uniform float id\" [10 20 30] \"facevarying float fv\" "
+                              "[1 1 1 1 1  2 2 2 2  3 3 3 3]"));
   ASSERT_FALSE(shapes.empty());
   for (const auto& s : shapes) {
     ASSERT_EQ(s->vars.size(), 2u);
@@ -608,8 +615,8 @@ TEST(Subdiv, BadInputNamesTheRequestAndWhatIsWrong) {
 TEST(Subdiv, NonManifoldTopologyDoesNotCrash) {
   // Three faces on one edge, and a face against the others' orientation.
   const std::string P = "\"P\" [0 0 0 1 0 0 1 1 0 0 1 0 1 0 1 0 0 1 1 -1 0 0 -1 0]";
-  for (const std::string& faces : {std::string("[4 4 4] [0 1 2 3 0 1 4 5 1 0 7 6]"),
-                                   std::string("[4 4] [0 1 2 3 0 1 6 7]")}) {
+  for (const std::string& faces :
+       {std::string("[4 4 4] [0 1 2 3 0 1 4 5 1 0 7 6]"), std::string("[4 4] [0 1 2 3 0 1 6 7]")}) {
     Diagnostics diag;
     BuildResult r = build("SubdivisionMesh \"catmull-clark\" " + faces +
                               " [\"interpolateboundary\"] [0 0] [] [] " + P,
@@ -622,8 +629,8 @@ TEST(Subdiv, NonManifoldTopologyDoesNotCrash) {
 
 TEST(Subdiv, UnknownTagsWarnAndTheMeshRenders) {
   Diagnostics diag;
-  BuildResult r = build(grid_mesh(4, 4, "[\"stitch\" \"interpolateboundary\"] [0 0 0 0] [] []"),
-                        diag);
+  BuildResult r =
+      build(grid_mesh(4, 4, "[\"stitch\" \"interpolateboundary\"] [0 0 0 0] [] []"), diag);
   ASSERT_TRUE(r.ok()) << r.errors[0];
   EXPECT_FALSE(r.frames[0]->primitives.empty());
   bool warned = false;

@@ -45,19 +45,6 @@ bool already_there(const Piece& p, int s, int k, int i, int j, int nu, int nv) {
                     : std::abs(x - v) <= tol && std::abs(fixed - u) <= tol;
 }
 
-int grid_index(int side, int i, int nu, int nv) {
-  switch (side) {
-    case kSideV0:
-      return i;
-    case kSideV1:
-      return nv * (nu + 1) + i;
-    case kSideU0:
-      return i * (nu + 1);
-    default:
-      return i * (nu + 1) + nu;
-  }
-}
-
 struct Source {
   int side = -1;
   int k = 0;
@@ -110,7 +97,7 @@ std::vector<SideVertex> side_vertices(const Piece& p, int nu, int nv) {
                                 : Source{side, pts[side][j].k};
       const auto [gi, gj] = grid_vertex(side, i, nu, nv);
       if (!already_there(p, src.side, src.k, gi, gj, nu, nv))
-        out.push_back(SideVertex{src.side, grid_index(side, i, nu, nv), src.k});
+        out.push_back(SideVertex{src.side, gj * (nu + 1) + gi, src.k});
     }
   }
   return out;

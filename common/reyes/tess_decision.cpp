@@ -132,10 +132,9 @@ TessAction split_longer(const Piece& p, double lu, double lv) {
 // The halves of `p` split across u (or v).
 std::pair<Piece, Piece> halves(const Piece& p, bool along_u) {
   Piece a = p, b = p;
-  if (along_u)
-    a.range.u1 = b.range.u0 = 0.5 * (p.range.u0 + p.range.u1);
-  else
-    a.range.v1 = b.range.v0 = 0.5 * (p.range.v0 + p.range.v1);
+  const double mid = middle(p, along_u ? TessAction::SplitU : TessAction::SplitV);
+  (along_u ? a.range.u1 : a.range.v1) = mid;
+  (along_u ? b.range.u0 : b.range.v0) = mid;
   return {a, b};
 }
 
