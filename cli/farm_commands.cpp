@@ -315,6 +315,7 @@ int run_embedded_render(const RenderCommandOptions& opt) {
     CoordinatorConfig cc;
     cc.listen = "127.0.0.1:0";
     cc.data_dir = tmp / "coordinator";
+    cc.tiles_in_memory = true;  // the folder goes with this process: no tile files
     cc.analysis.child_binary = "/proc/self/exe";  // reyes's main() runs the analysis child
     cc.analysis.shader_cache_dir = opt.shader_cache.empty() ? "off" : opt.shader_cache;
     Coordinator coord(cc);

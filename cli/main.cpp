@@ -8,35 +8,12 @@
 #include <thread>
 
 #include "cli/farm_commands.h"
+#include "cli/image_preload.h"
 #include "cli/render_command.h"
 #include "cli/shader_command.h"
 #include "common/image/oiio_module.h"
 #include "common/sl/compile_cache.h"
 #include "coordinator/analysis_child.h"
-
-namespace {
-
-// A render writes its displays through OpenImageIO, whose loading takes ~0.3 s
-// (common/image/oiio_module.h): this loads it on a thread of its own from the start, so that
-// the time overlaps parsing and rendering instead of following them. Joined before exit.
-class ImageModulePreload {
- public:
-  ImageModulePreload()
-      : thread_([] {
-          try {
-            reyes::oiio();
-          } catch (const std::exception&) {  // the first write reports it
-          }
-        }) {}
-  ~ImageModulePreload() { thread_.join(); }
-  ImageModulePreload(const ImageModulePreload&) = delete;
-  ImageModulePreload& operator=(const ImageModulePreload&) = delete;
-
- private:
-  std::thread thread_;
-};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   // The embedded farm's coordinator analyses scenes in a child process of this binary.
@@ -180,8 +157,9 @@ int main(int argc, char** argv) {
       so.progress = !quiet;
       return reyes::run_submit(so);
     }
-    ImageModulePreload preload;
-    return local ? reyes::run_render_command(render) : reyes::run_embedded_render(render);
+    if (!local) return reyes::run_embedded_render(render);  // it loads OpenImageIO itself
+    reyes::ImageModulePreload preload;
+    return reyes::run_render_command(render);
   }
   if (sub->parsed()) {
     submit.progress = !quiet;

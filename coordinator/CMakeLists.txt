@@ -11,6 +11,7 @@ add_library(reyes_coordinator_lib STATIC
   analysis_child.cpp
   frame_summary.cpp
   frame_writer.cpp
+  tile_store.cpp
   pass_graph.cpp
   coordinator_service.cpp
   monitor.cpp

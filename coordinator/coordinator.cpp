@@ -37,6 +37,9 @@ bool Coordinator::start(std::string* error) {
     return false;
   }
   blobs_ = std::make_unique<BlobStore>(cfg_.data_dir / "blobs");
+  tiles_ = std::make_unique<TileStore>(
+      cfg_.data_dir, cfg_.tiles_in_memory ? TileStore::Kind::Memory : TileStore::Kind::Files,
+      cfg_.fsync);
   guard_ = std::make_unique<DataDirGuard>(cfg_.data_dir, cfg_.min_free_bytes, store_.get());
   manager_ = std::make_unique<JobManager>(cfg_.scheduler, store_.get(), wall_now, cfg_.version);
   analyzer_ = std::make_unique<SceneAnalyzer>(cfg_.data_dir, cfg_.analysis);
@@ -44,10 +47,10 @@ bool Coordinator::start(std::string* error) {
   for (const auto& stored : store_->load_all()) restore_job(stored);
   farm_ = std::make_unique<FarmServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &stopping_,
                                             &counters_, analysis_.get(), guard_.get());
-  workers_ = std::make_unique<WorkersServiceImpl>(manager_.get(), blobs_.get(), &cfg_, &counters_,
-                                                  guard_.get());
+  workers_ = std::make_unique<WorkersServiceImpl>(manager_.get(), blobs_.get(), tiles_.get(), &cfg_,
+                                                  &counters_, guard_.get());
   if (!cfg_.http_listen.empty()) {
-    monitor_ = std::make_unique<Monitor>(manager_.get(), &counters_, cfg_.data_dir);
+    monitor_ = std::make_unique<Monitor>(manager_.get(), &counters_, tiles_.get(), cfg_.data_dir);
     http_ = std::make_unique<HttpServer>();
     monitor_->install(*http_, &cfg_.client_tokens);
     if (!http_->start(cfg_.http_listen, error)) return false;
@@ -155,17 +158,15 @@ void Coordinator::publish_restored_passes() {
 JobStore::StoredJob Coordinator::without_missing_tiles(const JobStore::StoredJob& stored) const {
   JobStore::StoredJob checked = stored;
   std::erase_if(checked.made, [&](const auto& m) { return !blobs_->has(m.second.digest); });
-  for (auto& b : checked.buckets) {
-    std::error_code ec;
+  for (auto& b : checked.buckets)
     if (b.state == int(BucketState::Done) &&
-        !std::filesystem::is_regular_file(
-            tile_path(cfg_.data_dir, stored.job.id, b.frame, b.bucket, b.digest), ec))
+        !tiles_->has({stored.job.id, b.frame, b.bucket, b.digest}))
       b.state = int(BucketState::Pending);
-  }
   return checked;
 }
 
 void Coordinator::background_loop() {
+  unsigned long long completed = 0;  // frames completed when the last pass began
   while (!stopping_.load()) {
     manager_->expire();
     publish_restored_passes();
@@ -175,9 +176,10 @@ void Coordinator::background_loop() {
       auto job = manager_->job(job_id);
       if (!job || !room) continue;
       try {
-        auto names = write_frame(cfg_.data_dir, *job, frame);
+        auto names = write_frame(cfg_.data_dir, *tiles_, *job, frame);
         manager_->frame_written(job_id, frame, names,
                                 publish_pass_outputs(cfg_.data_dir, *job, frame, names, *blobs_));
+        tiles_->frame_written(job_id, frame);
         spdlog::info("event=frame_written job={} frame={}", job_id, job->frames[frame].spec.number);
       } catch (const std::exception& e) {
         if (std::string full = guard_->refusal(); !full.empty()) {
@@ -190,12 +192,14 @@ void Coordinator::background_loop() {
         manager_->fail_job(job_id, std::string("cannot write the frame: ") + e.what());
       }
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Woken at once when a frame's last bucket is done, so it is written without delay.
+    completed = manager_->wait_frame_complete(completed, std::chrono::milliseconds(50));
   }
 }
 
 void Coordinator::shutdown() {
   if (stopping_.exchange(true)) return;
+  if (manager_) manager_->stop_waits();  // lease requests, watches and the frame writer
   if (analysis_) analysis_->stop();
   if (http_) http_->stop();
   if (server_) server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));

@@ -14,6 +14,7 @@
 #include "coordinator/job_manager.h"
 #include "coordinator/monitor.h"
 #include "coordinator/scene_analyzer.h"
+#include "coordinator/tile_store.h"
 
 namespace grpc {
 class Server;
@@ -40,6 +41,9 @@ struct CoordinatorConfig {
   // Tiles (temp file + rename) and the database (SQLite WAL) always survive a killed
   // coordinator. fsync = true also survives a machine crash, at one fsync per tile.
   bool fsync = false;
+  // Tiles in memory instead of files: for the embedded farm only, whose data folder goes
+  // with the process (a restarted coordinator would find none of them).
+  bool tiles_in_memory = false;
   // New work (uploads, jobs, tiles) is refused with RESOURCE_EXHAUSTED "data dir full"
   // while the data dir has this many free bytes or fewer (--min-free-mb).
   long long min_free_bytes = 32LL << 20;
@@ -83,6 +87,7 @@ class Coordinator {
   std::unique_ptr<JobStore> store_;
   std::unique_ptr<JobManager> manager_;
   std::unique_ptr<BlobStore> blobs_;
+  std::unique_ptr<TileStore> tiles_;
   std::unique_ptr<DataDirGuard> guard_;
   std::unique_ptr<SceneAnalyzer> analyzer_;
   std::unique_ptr<JobAnalysis> analysis_;  // after manager_ and analyzer_: stopped first

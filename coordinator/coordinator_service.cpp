@@ -3,6 +3,7 @@
 #include <grpcpp/grpcpp.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <thread>
@@ -230,27 +231,41 @@ Status FarmServiceImpl::WatchJob(grpc::ServerContext* ctx, const v1::WatchJobReq
     return Status(StatusCode::RESOURCE_EXHAUSTED,
                   "too many clients watching jobs (limit " + std::to_string(cfg_->max_watchers) +
                       "); poll with `reyes status` or try again later");
+  using std::chrono::milliseconds;
+  using Clock = std::chrono::steady_clock;
+  constexpr milliseconds kSpacing(50);  // between two updates, unless the job has finished
   unsigned long long seen = ~0ULL;
-  auto last_sent = std::chrono::steady_clock::now();
+  auto last_sent = Clock::now() - std::chrono::seconds(1);
   // Bounded: ends when the job finishes, the client goes away or the server stops.
   while (!ctx->IsCancelled() && !stopping_->load()) {
-    unsigned long long gen = jobs_->generation();
-    bool heartbeat_due = std::chrono::steady_clock::now() - last_sent > std::chrono::seconds(1);
+    const unsigned long long gen = jobs_->generation();
+    const auto since = Clock::now() - last_sent;
+    const bool heartbeat_due = since > std::chrono::seconds(1);
     if (gen != seen || heartbeat_due) {
-      v1::JobStatus st;
       bool finished = false;
-      if (!jobs_->with_job(req->job_id(), [&](const JobRec& j, int busy) {
-            to_proto(j, busy, wall_now(), &st);
-            st.set_error(without_data_dir(st.error(), cfg_->data_dir));
-            finished = job_finished(j.state);
-          }))
+      if (!jobs_->with_job(req->job_id(),
+                           [&](const JobRec& j, int) { finished = job_finished(j.state); }))
         return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
-      if (!writer->Write(st)) return Status::OK;
-      seen = gen;
-      last_sent = std::chrono::steady_clock::now();
-      if (finished) return Status::OK;
+      if (finished || heartbeat_due || since >= kSpacing) {
+        v1::JobStatus st;
+        if (!jobs_->with_job(req->job_id(), [&](const JobRec& j, int busy) {
+              to_proto(j, busy, wall_now(), &st);
+              st.set_error(without_data_dir(st.error(), cfg_->data_dir));
+              finished = job_finished(j.state);
+            }))
+          return Status(StatusCode::NOT_FOUND, "no job " + req->job_id());
+        if (!writer->Write(st)) return Status::OK;
+        seen = gen;
+        last_sent = Clock::now();
+        if (finished) return Status::OK;
+        continue;
+      }
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Woken by the next change (the job's end is sent at once), else when the spacing or
+    // the heartbeat is due; at most 100 ms, so a cancelled watch ends soon.
+    const auto due = std::chrono::duration_cast<milliseconds>(
+        (gen != seen ? kSpacing : std::chrono::seconds(1)) - since);
+    jobs_->wait_change(gen, std::clamp(due, milliseconds(1), milliseconds(100)));
   }
   return Status(StatusCode::UNAVAILABLE, "coordinator is shutting down");
 }
@@ -345,7 +360,15 @@ Status WorkersServiceImpl::LeaseBuckets(grpc::ServerContext* ctx, const v1::Leas
                                         v1::LeaseResponse* resp) {
   if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   bool unknown = false;
+  const unsigned long long work = jobs_->work_added();
   auto g = jobs_->lease(req->worker_id(), req->max_buckets(), &unknown);
+  if (unknown) return Status(StatusCode::NOT_FOUND, "unknown worker; register again");
+  if (!g) {
+    // Nothing now: the call waits for work to be added (a job analysed, buckets put back)
+    // and asks once more, so an idle worker starts at once and asks about 3 times a second.
+    jobs_->wait_work(work, std::chrono::milliseconds(250));
+    g = jobs_->lease(req->worker_id(), req->max_buckets(), &unknown);
+  }
   if (unknown) return Status(StatusCode::NOT_FOUND, "unknown worker; register again");
   if (!g) {
     resp->set_retry_after_ms(100);
@@ -400,23 +423,39 @@ RenderCounters counters_of(const v1::CompleteBucketRequest& req) {
   c.grids_shaded_again = req.grids_shaded_again();
   return c;
 }
+
+TileDelivery delivery_of(const v1::CompleteBucketRequest& req) {
+  return {req.worker_id(), req.lease_id(),    req.job_id(),    req.frame(),
+          req.bucket(),    req.tile_digest(), counters_of(req)};
+}
 }  // namespace
 
 Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext* ctx,
                                           const v1::CompleteBucketRequest* req,
                                           v1::CompleteBucketResponse* resp) {
   if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
-  return accept_tile(*req, resp);
+  if (Status st = store_tile(*req); !st.ok()) return st;
+  answer_tile(*req, jobs_->complete_all({delivery_of(*req)}).front(), resp);
+  return Status::OK;
 }
 
+// Each tile is checked and stored on its own, then the stored ones are recorded at once (one
+// commit) before the call answers.
 Status WorkersServiceImpl::CompleteBuckets(grpc::ServerContext* ctx,
                                            const v1::CompleteBucketsRequest* req,
                                            v1::CompleteBucketsResponse* resp) {
   if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
-  for (const auto& tile : req->tiles()) {
+  std::vector<TileDelivery> stored;
+  std::vector<int> which;  // the index of each stored tile in the request
+  for (int i = 0; i < req->tiles_size(); ++i) {
+    const auto& tile = req->tiles(i);
     auto* r = resp->add_results();
-    Status st = accept_tile(tile, r);
-    if (st.ok()) continue;
+    Status st = store_tile(tile);
+    if (st.ok()) {
+      stored.push_back(delivery_of(tile));
+      which.push_back(i);
+      continue;
+    }
     r->set_accepted(false);
     r->set_reason(st.error_message());
     // Not stored for now (no space, an I/O error): the worker keeps it and sends it again.
@@ -424,11 +463,14 @@ Status WorkersServiceImpl::CompleteBuckets(grpc::ServerContext* ctx,
                  st.error_code() == StatusCode::INTERNAL ||
                  st.error_code() == StatusCode::UNAVAILABLE);
   }
+  if (stored.empty()) return Status::OK;
+  std::vector<CompleteResult> results = jobs_->complete_all(stored);
+  for (size_t k = 0; k < which.size(); ++k)
+    answer_tile(req->tiles(which[k]), results[k], resp->mutable_results(which[k]));
   return Status::OK;
 }
 
-Status WorkersServiceImpl::accept_tile(const v1::CompleteBucketRequest& req,
-                                       v1::CompleteBucketResponse* resp) {
+Status WorkersServiceImpl::store_tile(const v1::CompleteBucketRequest& req) {
   if (sha256_hex(req.tile()) != req.tile_digest())
     return Status(StatusCode::INVALID_ARGUMENT, "tile does not match its digest");
   auto found = jobs_->bucket_rect(req.job_id(), req.frame(), req.bucket());
@@ -445,16 +487,17 @@ Status WorkersServiceImpl::accept_tile(const v1::CompleteBucketRequest& req,
   // Durable before acknowledged. No room: refused before it is recorded, so the bucket
   // stays the worker's (its lease holds) and no attempt is counted; the worker sends again.
   if (Status st = check_room(guard_, cfg_->data_dir); !st.ok()) return st;
-  auto path = tile_path(cfg_->data_dir, req.job_id(), req.frame(), req.bucket(), req.tile_digest());
-  std::error_code ec;
   int write_errno = 0;
-  if (!std::filesystem::exists(path, ec) &&
-      !write_file_durably(path, req.tile(), cfg_->fsync, &write_errno))
+  if (!tiles_->put({req.job_id(), req.frame(), req.bucket(), req.tile_digest()}, req.tile(),
+                   &write_errno))
     return is_disk_full_errno(write_errno)
                ? Status(StatusCode::RESOURCE_EXHAUSTED, data_dir_full("cannot store the tile"))
                : Status(StatusCode::INTERNAL, "cannot store tile");
-  CompleteResult r = jobs_->complete(req.worker_id(), req.lease_id(), req.job_id(), req.frame(),
-                                     req.bucket(), req.tile_digest(), counters_of(req));
+  return Status::OK;
+}
+
+void WorkersServiceImpl::answer_tile(const v1::CompleteBucketRequest& req, const CompleteResult& r,
+                                     v1::CompleteBucketResponse* resp) {
   if (req.warnings_size() > 0)  // from the lease holder: kept with the job, bounded there
     jobs_->add_warnings(req.job_id(), {req.warnings().begin(), req.warnings().end()});
   counters_->tile_bytes_in += static_cast<long long>(req.tile().size());
@@ -471,7 +514,6 @@ Status WorkersServiceImpl::accept_tile(const v1::CompleteBucketRequest& req,
       req.render_seconds(), r.accepted, log_escape(r.reason));
   resp->set_accepted(r.accepted);
   resp->set_reason(r.reason);
-  return Status::OK;
 }
 
 Status WorkersServiceImpl::FailBucket(grpc::ServerContext* ctx, const v1::FailBucketRequest* req,

@@ -57,9 +57,10 @@ class FarmServiceImpl final : public reyes::v1::Farm::Service {
 
 class WorkersServiceImpl final : public reyes::v1::Workers::Service {
  public:
-  WorkersServiceImpl(JobManager* jobs, BlobStore* blobs, const CoordinatorConfig* cfg,
-                     FarmCounters* counters, const DataDirGuard* guard = nullptr)
-      : jobs_(jobs), blobs_(blobs), cfg_(cfg), counters_(counters), guard_(guard) {}
+  WorkersServiceImpl(JobManager* jobs, BlobStore* blobs, TileStore* tiles,
+                     const CoordinatorConfig* cfg, FarmCounters* counters,
+                     const DataDirGuard* guard = nullptr)
+      : jobs_(jobs), blobs_(blobs), tiles_(tiles), cfg_(cfg), counters_(counters), guard_(guard) {}
 
   grpc::Status RegisterWorker(grpc::ServerContext*, const v1::RegisterWorkerRequest*,
                               v1::RegisterWorkerResponse*) override;
@@ -81,14 +82,18 @@ class WorkersServiceImpl final : public reyes::v1::Workers::Service {
                         v1::FailMakeResponse*) override;
 
  private:
-  // Checks one tile (digest, lease, rectangle), stores it durably, then records it.
-  grpc::Status accept_tile(const v1::CompleteBucketRequest& req, v1::CompleteBucketResponse* resp);
+  // Checks one tile (digest, lease, rectangle) and stores it durably; the caller records it.
+  grpc::Status store_tile(const v1::CompleteBucketRequest& req);
+  // The answer for a recorded tile (and its warnings and counters).
+  void answer_tile(const v1::CompleteBucketRequest& req, const CompleteResult& r,
+                   v1::CompleteBucketResponse* resp);
   // Streams a make task's file into the blob store (its lease checked first, its size held
   // to max_blob_bytes, its digest verified); returns it as stored.
   grpc::Status store_made(grpc::ServerReader<v1::MadeChunk>* reader, v1::MadeChunk& first,
                           BundleEntry* made);
   JobManager* jobs_;
   BlobStore* blobs_;
+  TileStore* tiles_;
   const CoordinatorConfig* cfg_;
   FarmCounters* counters_;
   const DataDirGuard* guard_;

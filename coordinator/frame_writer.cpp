@@ -9,12 +9,6 @@
 
 namespace reyes {
 
-std::filesystem::path tile_path(const std::filesystem::path& data_dir, const std::string& job,
-                                int frame, int bucket, const std::string& digest) {
-  return data_dir / "tiles" / job / std::to_string(frame) /
-         (std::to_string(bucket) + "-" + digest.substr(0, 16) + ".tile");
-}
-
 std::filesystem::path output_dir(const std::filesystem::path& data_dir, const std::string& job) {
   return data_dir / "outputs" / job;
 }
@@ -62,15 +56,14 @@ std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& 
   return out;
 }
 
-std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const JobRec& job,
-                                     int frame) {
+std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const TileStore& tiles,
+                                     const JobRec& job, int frame) {
   const FrameRec& fr = job.frames.at(frame);
   FrameImage image(fr.spec.image, display_aov_floats(fr.spec.options.displays),
                    wants_deep(fr.spec.options.displays));
   for (size_t k = 0; k < fr.buckets.size(); ++k) {
     const BucketRec& b = fr.buckets[k];
-    auto bytes =
-        read_whole_file(tile_path(data_dir, job.id, frame, static_cast<int>(k), b.tile_digest));
+    auto bytes = tiles.get({job.id, frame, static_cast<int>(k), b.tile_digest});
     if (!bytes) throw std::runtime_error("tile of bucket " + std::to_string(k) + " is missing");
     std::string err;
     auto tile = decode_tile(*bytes, size_t(b.rect.width()) * b.rect.height(), &err);

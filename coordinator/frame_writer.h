@@ -1,17 +1,14 @@
 #pragma once
-// Stitches a finished frame from its tile files (placement only) and writes its displays
+// Stitches a finished frame from its stored tiles (placement only) and writes its displays
 // into the job's output folder.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "coordinator/job_types.h"
+#include "coordinator/tile_store.h"
 
 namespace reyes {
-
-// Where a bucket's tile lives under the coordinator's data folder.
-std::filesystem::path tile_path(const std::filesystem::path& data_dir, const std::string& job,
-                                int frame, int bucket, const std::string& digest);
 
 // Output names for every frame's displays: the display's file name (no folders), with the
 // frame number added when several frames would write the same name.
@@ -20,8 +17,8 @@ std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& 
 
 // Returns the names written; throws std::runtime_error when a tile is missing or corrupt
 // or an image cannot be written.
-std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const JobRec& job,
-                                     int frame);
+std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const TileStore& tiles,
+                                     const JobRec& job, int frame);
 
 // The scene's Display names of a frame (a default when it has none), in order.
 std::vector<std::string> display_paths(const FrameSpec& f, const std::string& scene_stem);

@@ -150,6 +150,7 @@ bool JobManager::analysed(const std::string& job_id, std::vector<FrameSpec> fram
   if (j->state == JobState::Failed) j->finished = now_();
   log_waits_locked(*j);
   if (store_) store_->insert_job(*j);  // with its bucket rows
+  work_added_locked();
   touch_locked();
   return true;
 }
@@ -218,6 +219,7 @@ void JobManager::restore(const JobStore::StoredJob& stored, std::vector<FrameSpe
     j.frames = finished_frames(std::move(frames), j, stored.written_frames);
   }
   jobs_.push_back(std::move(j));
+  work_added_locked();
   touch_locked();
 }
 
@@ -509,6 +511,7 @@ bool LeaseRec::holds(const std::string& worker_id, const std::string& job_id, in
 void JobManager::release_lease_locked(const LeaseRec& lease, bool count_attempt, bool avoid) {
   JobRec* j = find_locked(lease.job);
   if (!j || job_finished(j->state)) return;
+  work_added_locked();
   if (lease.make >= 0) return release_make_locked(*j, lease, count_attempt, avoid);
   auto& fr = j->frames[lease.frame];
   for (int k : lease.buckets) {
@@ -607,7 +610,24 @@ CompleteResult JobManager::duplicate_locked(const JobRec& j, const std::string& 
 CompleteResult JobManager::complete(const std::string& worker_id, const std::string& lease_id,
                                     const std::string& job_id, int frame, int bucket,
                                     const std::string& digest, const RenderCounters& counters) {
+  return complete_all({{worker_id, lease_id, job_id, frame, bucket, digest, counters}}).front();
+}
+
+std::vector<CompleteResult> JobManager::complete_all(const std::vector<TileDelivery>& tiles) {
   std::lock_guard lock(mu_);
+  std::vector<CompleteResult> out;
+  std::vector<JobStore::DoneBucket> done;
+  for (const TileDelivery& t : tiles) out.push_back(complete_locked(t, done));
+  if (store_ && !done.empty()) store_->set_buckets_done(done);
+  return out;
+}
+
+CompleteResult JobManager::complete_locked(const TileDelivery& t,
+                                           std::vector<JobStore::DoneBucket>& done) {
+  const std::string &worker_id = t.worker_id, &lease_id = t.lease_id, &job_id = t.job_id;
+  const int frame = t.frame, bucket = t.bucket;
+  const std::string& digest = t.tile_digest;
+  const RenderCounters& counters = t.counters;
   CompleteResult r;
   JobRec* j = find_locked(job_id);
   if (!j) {
@@ -657,9 +677,10 @@ CompleteResult JobManager::complete(const std::string& worker_id, const std::str
   if (auto oit = leases_.find(other);
       !other.empty() && oit != leases_.end() && !lease_open_locked(oit->second))
     end_lease_locked(oit);
-  if (store_) store_->set_bucket_done(job_id, frame, bucket, digest);
+  done.push_back({job_id, frame, bucket, digest});
   r.accepted = true;
   r.frame_complete = fr.done == (int)fr.buckets.size();
+  if (r.frame_complete) ++frames_completed_;
   touch_locked();
   return r;
 }
@@ -753,6 +774,7 @@ void JobManager::frame_written(const std::string& job_id, int frame,
                      make_inputs_ready(*j, j->makes[k]));
   if (store_) store_->set_frame_written(job_id, frame, outputs);
   finish_if_done_locked(*j);
+  work_added_locked();  // make tasks and frames that read this frame's images
   touch_locked();
 }
 
@@ -775,6 +797,7 @@ void JobManager::set_produced(const std::string& job_id, int frame,
   JobRec* j = find_locked(job_id);
   if (j && frame >= 0 && frame < (int)j->frames.size())
     j->frames[frame].produced = std::move(produced);
+  work_added_locked();  // frames that read the pass
 }
 
 int JobManager::expire() {
@@ -827,6 +850,36 @@ std::vector<std::pair<std::string, int>> JobManager::frames_to_write() const {
 unsigned long long JobManager::generation() const {
   std::lock_guard lock(mu_);
   return generation_;
+}
+
+unsigned long long JobManager::wait_change(unsigned long long seen,
+                                           std::chrono::milliseconds max) const {
+  std::unique_lock lock(mu_);
+  changed_.wait_for(lock, max, [&] { return generation_ != seen || waits_stopped_; });
+  return generation_;
+}
+
+unsigned long long JobManager::wait_frame_complete(unsigned long long seen,
+                                                   std::chrono::milliseconds max) const {
+  std::unique_lock lock(mu_);
+  changed_.wait_for(lock, max, [&] { return frames_completed_ != seen || waits_stopped_; });
+  return frames_completed_;
+}
+
+unsigned long long JobManager::work_added() const {
+  std::lock_guard lock(mu_);
+  return work_added_;
+}
+
+void JobManager::wait_work(unsigned long long seen, std::chrono::milliseconds max) const {
+  std::unique_lock lock(mu_);
+  changed_.wait_for(lock, max, [&] { return work_added_ != seen || waits_stopped_; });
+}
+
+void JobManager::stop_waits() {
+  std::lock_guard lock(mu_);
+  waits_stopped_ = true;
+  changed_.notify_all();
 }
 
 size_t JobManager::live_workers() const {

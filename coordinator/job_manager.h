@@ -2,6 +2,8 @@
 // The coordinator's pure logic: jobs, bucket states, leases, workers and the scheduling
 // policy. Thread-safe (one mutex); no I/O except through the JobStore it is given, so it
 // can be tested with an injected clock.
+#include <chrono>
+#include <condition_variable>
 #include <deque>
 #include <functional>
 #include <mutex>
@@ -36,6 +38,14 @@ struct CompleteResult {
   bool accepted = false;
   std::string reason;
   bool frame_complete = false;  // this tile finished its frame
+};
+
+// A tile the coordinator has stored, to be recorded.
+struct TileDelivery {
+  std::string worker_id, lease_id, job_id;
+  int frame = 0, bucket = 0;
+  std::string tile_digest;
+  RenderCounters counters;
 };
 
 class JobManager {
@@ -88,6 +98,9 @@ class JobManager {
   CompleteResult complete(const std::string& worker_id, const std::string& lease_id,
                           const std::string& job_id, int frame, int bucket,
                           const std::string& tile_digest, const RenderCounters& counters = {});
+  // Several tiles at once, each as complete() takes it, with one commit to the store for
+  // all of them (a worker's batch). Results in order.
+  std::vector<CompleteResult> complete_all(const std::vector<TileDelivery>& tiles);
   // A worker gives up buckets of its live lease. A scene failure fails the job only once
   // confirmed (a second worker reports one, or the only live worker reports it again);
   // until then the buckets go back to the queue. Returns why the report was refused, or "".
@@ -133,6 +146,21 @@ class JobManager {
   std::vector<std::pair<std::string, int>> frames_to_write() const;
   // Bumped on every change, for watchers.
   unsigned long long generation() const;
+  // Waits until the generation differs from `seen` or `max` has passed; returns the
+  // generation then.
+  unsigned long long wait_change(unsigned long long seen, std::chrono::milliseconds max) const;
+  // How many times a frame's last bucket has been done; waits until that differs from `seen`
+  // or `max` has passed (the frame writer's wake-up: a frame is written as soon as it is whole).
+  unsigned long long wait_frame_complete(unsigned long long seen,
+                                         std::chrono::milliseconds max) const;
+  // How many times work may have become leasable (a job analysed or restored, buckets or a
+  // make task put back, a make task or a pass done); waits until that differs from `seen`
+  // or `max` has passed (a lease request that found nothing waits so: the worker starts as
+  // soon as there is work, without asking many times a second).
+  unsigned long long work_added() const;
+  void wait_work(unsigned long long seen, std::chrono::milliseconds max) const;
+  // Every wait above returns at once from now on (the coordinator is stopping).
+  void stop_waits();
   size_t live_workers() const;
   std::vector<WorkerRec> workers() const;  // a snapshot, for the monitor and /metrics
   size_t active_leases() const;
@@ -176,9 +204,18 @@ class JobManager {
                                   const std::string& which, const std::string& stored,
                                   const std::string& worker_id, const std::string& digest);
   void fail_job_locked(JobRec& job, const std::string& error);
+  // complete() under the lock; the bucket's store row is added to `done` for the caller.
+  CompleteResult complete_locked(const TileDelivery& t, std::vector<JobStore::DoneBucket>& done);
   void finish_if_done_locked(JobRec& job);
   JobRec* find_locked(const std::string& id);
-  void touch_locked() { ++generation_; }
+  void touch_locked() {
+    ++generation_;
+    changed_.notify_all();
+  }
+  void work_added_locked() {
+    ++work_added_;
+    changed_.notify_all();
+  }
 
   SchedulerConfig cfg_;
   JobStore* store_;
@@ -197,6 +234,10 @@ class JobManager {
   long long next_seq_ = 1;
   unsigned long long next_id_ = 1;
   unsigned long long generation_ = 0;
+  unsigned long long frames_completed_ = 0;
+  unsigned long long work_added_ = 0;
+  bool waits_stopped_ = false;
+  mutable std::condition_variable changed_;  // a counter above moved, or waits_stopped_
 };
 
 }  // namespace reyes

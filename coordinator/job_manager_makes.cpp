@@ -164,6 +164,7 @@ CompleteResult JobManager::complete_make(const std::string& worker_id, const std
                job_id, make, m.spec.request, log_escape(m.spec.output), worker_id, made.size,
                made.digest);
   r.accepted = true;
+  work_added_locked();  // frames that waited for the map
   touch_locked();
   return r;
 }

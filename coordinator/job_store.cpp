@@ -204,13 +204,16 @@ void JobStore::update_job(const JobRec& j) {
   });
 }
 
-void JobStore::set_bucket_done(const std::string& job, int frame, int bucket,
-                               const std::string& digest) {
+void JobStore::set_buckets_done(const std::vector<DoneBucket>& done) {
   std::lock_guard lock(mu_);
-  write_locked([this, job, frame, bucket, digest] {
+  write_locked([this, done] {
+    exec("BEGIN");
     Stmt s(db_, "UPDATE buckets SET state=2, digest=? WHERE job=? AND frame=? AND bucket=?");
-    s.bind(1, digest).bind(2, job).bind(3, (long long)frame).bind(4, (long long)bucket);
-    s.run(db_);
+    for (const DoneBucket& d : done) {
+      s.bind(1, d.digest).bind(2, d.job).bind(3, (long long)d.frame).bind(4, (long long)d.bucket);
+      s.run(db_);
+    }
+    exec("COMMIT");  // a failure here rolls back in flush_locked
   });
 }
 

@@ -33,7 +33,13 @@ class JobStore {
 
   void insert_job(const JobRec& job);
   void update_job(const JobRec& job);  // state, error, outputs
-  void set_bucket_done(const std::string& job, int frame, int bucket, const std::string& digest);
+  struct DoneBucket {
+    std::string job;
+    int frame, bucket;
+    std::string digest;
+  };
+  // Buckets whose tiles are stored, in one transaction.
+  void set_buckets_done(const std::vector<DoneBucket>& done);
   void set_bucket_attempts(const std::string& job, int frame, int bucket, int attempts);
   void set_frame_written(const std::string& job, int frame,
                          const std::vector<std::string>& outputs);

@@ -169,7 +169,7 @@ std::optional<std::string> Monitor::preview(const std::string& job, int frame, i
   const int w = (image.width() + step - 1) / step, h = (image.height() + step - 1) / step;
   std::vector<unsigned char> px(size_t(w) * h * 4, 0);
   for (const Done& d : tiles) {
-    auto bytes = read_whole_file(tile_path(data_dir_, job, frame, d.bucket, d.digest));
+    auto bytes = tiles_->get({job, frame, d.bucket, d.digest});
     if (!bytes) continue;
     std::string err;
     auto tile = decode_tile(*bytes, size_t(image.width()) * image.height(), &err);

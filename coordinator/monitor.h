@@ -10,13 +10,15 @@
 #include "common/net/transport.h"
 #include "coordinator/farm_counters.h"
 #include "coordinator/job_manager.h"
+#include "coordinator/tile_store.h"
 
 namespace reyes {
 
 class Monitor {
  public:
-  Monitor(const JobManager* jobs, const FarmCounters* counters, std::filesystem::path data_dir)
-      : jobs_(jobs), counters_(counters), data_dir_(std::move(data_dir)) {}
+  Monitor(const JobManager* jobs, const FarmCounters* counters, const TileStore* tiles,
+          std::filesystem::path data_dir)
+      : jobs_(jobs), counters_(counters), tiles_(tiles), data_dir_(std::move(data_dir)) {}
   // With tokens, every route wants one: "Authorization: Bearer T" (Prometheus scrapes) or
   // "?token=T" (the page passes on the one it was opened with); else 401.
   void install(HttpServer& http, const TokenGate* tokens) const;
@@ -30,6 +32,7 @@ class Monitor {
  private:
   const JobManager* jobs_;
   const FarmCounters* counters_;
+  const TileStore* tiles_;
   std::filesystem::path data_dir_;
 };
 

@@ -62,6 +62,9 @@ void Outbox::loop() {
   for (;;) {
     cv_.wait(lock, [&] { return closing_ || abandon_ || !queue_.empty(); });
     if (abandon_ || queue_.empty()) return;
+    cv_.wait_for(lock, std::chrono::duration<double>(limits_.linger_seconds), [&] {
+      return closing_ || abandon_ || static_cast<int>(queue_.size()) >= limits_.max_tiles;
+    });
     std::deque<Item> batch = take_batch_locked();
     const int n = static_cast<int>(batch.size());
     in_flight_ += n;

@@ -23,14 +23,18 @@ class Outbox {
       std::function<bool(const v1::CompleteBucketsRequest&, v1::CompleteBucketsResponse*)>;
   using IsCancelled = std::function<bool(const std::string& lease_id)>;
   struct Limits {
-    int max_tiles = 64;                // per call
-    size_t max_bytes = 8u << 20;       // per call (well under the message limit)
-    double retry_seconds = 1.0;        // wait before sending a batch again
-    double drain_seconds = 60.0;       // close() gives up on undelivered tiles after this
+    int max_tiles = 64;           // per call
+    size_t max_bytes = 8u << 20;  // per call (well under the message limit)
+    double retry_seconds = 1.0;   // wait before sending a batch again
+    // A batch waits this long for more tiles before it goes (unless full or closing): one
+    // call, one commit on the coordinator for the tiles of a few milliseconds.
+    double linger_seconds = 0.005;
+    double drain_seconds = 60.0;  // close() gives up on undelivered tiles after this
   };
 
   Outbox(SendBatch send, IsCancelled cancelled, Limits limits);
-  Outbox(SendBatch send, IsCancelled cancelled) : Outbox(std::move(send), std::move(cancelled), {}) {}
+  Outbox(SendBatch send, IsCancelled cancelled)
+      : Outbox(std::move(send), std::move(cancelled), {}) {}
   ~Outbox();
   Outbox(const Outbox&) = delete;
   Outbox& operator=(const Outbox&) = delete;

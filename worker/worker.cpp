@@ -62,8 +62,6 @@ RenderCounters bucket_counters(const BucketStats& stats, TextureLayer& textures)
   return c;
 }
 
-void sleep_for(double s) { std::this_thread::sleep_for(std::chrono::duration<double>(s)); }
-
 MakeTask make_task_from(const v1::MakeLease& m) {
   return MakeTask{m.lease_id(), m.job_id(), m.make(), manifest_from(m.manifest()), m.output()};
 }
@@ -298,6 +296,21 @@ std::unique_ptr<v1::CompleteBucketRequest> Worker::render_one(LeaseWork& work, i
   }
 }
 
+void Worker::stop() {
+  stop_ = true;
+  wake();
+}
+
+void Worker::wake() {
+  std::lock_guard lock(pause_mu_);
+  pause_cv_.notify_all();
+}
+
+void Worker::pause(double seconds, const std::function<bool()>& done) {
+  std::unique_lock lock(pause_mu_);
+  pause_cv_.wait_for(lock, std::chrono::duration<double>(seconds), done);
+}
+
 int Worker::run() {
   Impl& im = *impl_;
   double backoff = 0.1;
@@ -330,12 +343,12 @@ int Worker::run() {
           if (resp.unknown_worker() && im.worker_id == wid) im.worker_id.clear();
         }
       }
-      for (int i = 0; i < period_ms / 50 && !hb_stop; ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      pause(period_ms / 1000.0, [&] { return hb_stop.load(); });
     }
   });
   auto stop_heartbeat = [&] {
     hb_stop = true;
+    wake();
     heartbeat.join();
   };
 
@@ -345,7 +358,9 @@ int Worker::run() {
   tbb::global_control pool(tbb::global_control::max_allowed_parallelism,
                            static_cast<size_t>(cfg_.threads) + 1);
   tbb::task_arena arena(cfg_.threads, 0);
-  std::atomic<int> inflight{0};
+  // Buckets and make tasks in hand. Shared with the tasks, which notify it after their
+  // decrement: the counter outlives this frame when the last one finishes as run() returns.
+  auto inflight = std::make_shared<std::atomic<int>>(0);
   auto fail_lease = [&im, this](const v1::Lease& lease, const std::string& message, bool scene) {
     v1::FailBucketRequest req;
     {
@@ -364,8 +379,8 @@ int Worker::run() {
     im.stub->FailBucket(&ctx, req, &resp);
   };
   while (!stop_) {
-    if (inflight >= std::max(4, cfg_.threads * 3)) {  // enough work in hand
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    if (int n = inflight->load(); n >= std::max(4, cfg_.threads * 3)) {  // enough work in hand
+      inflight->wait(n);  // until a bucket or make task finishes (each one notifies)
       continue;
     }
     std::string wid;
@@ -396,7 +411,7 @@ int Worker::run() {
       if (!st.ok()) {
         spdlog::warn("cannot reach coordinator {} ({}); retrying in {:.1f}s", cfg_.coordinator,
                      st.error_message(), backoff);
-        sleep_for(backoff);
+        pause(backoff, [this] { return stop_.load(); });
         backoff = std::min(backoff * 2, cfg_.max_backoff_seconds);
         continue;
       }
@@ -421,7 +436,7 @@ int Worker::run() {
     }
     if (!st.ok()) {
       spdlog::warn("lease request failed ({}); retrying in {:.1f}s", st.error_message(), backoff);
-      sleep_for(backoff);
+      pause(backoff, [this] { return stop_.load(); });
       backoff = std::min(backoff * 2, cfg_.max_backoff_seconds);
       continue;
     }
@@ -432,17 +447,18 @@ int Worker::run() {
         std::lock_guard lock(im.mu);
         im.active_leases.insert(task.lease_id);  // heartbeated while it runs
       }
-      ++inflight;
-      arena.enqueue([this, &im, &inflight, task, wid] {
+      ++*inflight;
+      arena.enqueue([this, &im, inflight, task, wid] {
         make_one(task, wid);
         std::lock_guard lock(im.mu);
         im.active_leases.erase(task.lease_id);
         im.cancelled_leases.erase(task.lease_id);
-        --inflight;
+        --*inflight;
+        inflight->notify_all();
       });
     }
     if (lresp.leases_size() == 0) {
-      sleep_for(std::clamp(lresp.retry_after_ms(), 10, 2000) / 1000.0);
+      pause(std::clamp(lresp.retry_after_ms(), 10, 2000) / 1000.0, [this] { return stop_.load(); });
       continue;
     }
     for (const auto& lease : lresp.leases()) {
@@ -486,9 +502,9 @@ int Worker::run() {
           im.cancelled_leases.erase(work->lease.lease_id());
         };
         for (int i = 0; i < lease.buckets_size(); ++i) {
-          ++inflight;
+          ++*inflight;
           tsan_release(work.get());  // TBB's hand-off of the task is invisible to TSan
-          arena.enqueue([this, &im, &inflight, work, wid, i, fail_lease, settle] {
+          arena.enqueue([this, &im, inflight, work, wid, i, fail_lease, settle] {
             tsan_acquire(work.get());
             const v1::Lease& l = work->lease;
             bool skip;
@@ -502,7 +518,8 @@ int Worker::run() {
               im.outbox->push(std::move(tile), settle);  // sent by the outbox thread
             else
               settle();
-            --inflight;
+            --*inflight;
+            inflight->notify_all();
           });
         }
         continue;
@@ -513,7 +530,7 @@ int Worker::run() {
     }
   }
   // Finish the buckets in hand (stop() was asked), then deliver their tiles.
-  while (inflight > 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  while (*inflight > 0) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   im.outbox->close();  // deliver every rendered tile before leaving (bounded)
   stop_heartbeat();
   return 0;

@@ -4,7 +4,9 @@
 // (a Make* request of a job, once for the whole farm) and returns their files. Reconnects with
 // backoff when the coordinator goes away; stop() finishes the lease in hand and returns.
 #include <atomic>
+#include <condition_variable>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -60,7 +62,7 @@ class Worker {
   // Runs until stop(); returns 0, 3 when the coordinator refuses this worker's version, or
   // 4 when it refuses its credentials (no token, or a wrong one).
   int run();
-  void stop() { stop_ = true; }
+  void stop();  // run() returns soon: its waits end at once
   const WorkerStats& stats() const { return stats_; }
   int threads() const { return cfg_.threads; }
 
@@ -72,10 +74,15 @@ class Worker {
   void make_one(const MakeTask& task, const std::string& worker_id);
   // Streams blobs from the coordinator into `store`, verified against their digests.
   bool fetch_blobs(const std::vector<std::string>& digests, BlobStore& store, std::string* err);
+  // Waits up to `seconds` or until `done()` holds; whoever makes it hold calls wake().
+  void pause(double seconds, const std::function<bool()>& done);
+  void wake();
   struct Impl;
   std::unique_ptr<Impl> impl_;
   WorkerConfig cfg_;
   std::atomic<bool> stop_{false};
+  std::mutex pause_mu_;
+  std::condition_variable pause_cv_;
   WorkerStats stats_;
   TextureLayer textures_;  // one texture cache for every job and thread of this worker
   // Shaders' printf() output, on this process's standard output (the embedded farm: the

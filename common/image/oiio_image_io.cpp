@@ -3,7 +3,9 @@
 #include <OpenImageIO/deepdata.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <cstring>
+#include <thread>
 
 #include "common/image/oiio_module.h"
 #include "common/texture/oiio_texture.h"
@@ -132,7 +134,18 @@ const OiioModule kModule = {
 
 }  // namespace reyes
 
-// The module is built with hidden visibility; this is what dlsym finds.
+// The module is built with hidden visibility; this is what dlsym finds (once per process).
+//
+// OpenImageIO's thread pool has one thread fewer than its "threads" attribute (the caller
+// joins in), and its TIFF writer compresses strips in parallel only when the pool has two
+// threads or more: with the default (the core count) a 2-core machine deflated every image
+// on one thread (0.4 s for 1920 x 1080, after the render). One more than the cores gives the
+// pool a thread per core. The bytes of a file do not depend on it once the pool has two.
 extern "C" __attribute__((visibility("default"))) const reyes::OiioModule* reyes_oiio_module() {
+  static const bool threads_set = [] {
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    return OIIO::attribute("threads", std::max(3, cores + 1));
+  }();
+  (void)threads_set;
   return &reyes::kModule;
 }
