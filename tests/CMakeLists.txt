@@ -177,3 +177,9 @@ add_test(NAME bench_frame_table_smoke
 # ("Tracer caught signal 11", google/sanitizers#1353); the suite's own tests check leaks.
 set_tests_properties(bench_frame_table_smoke PROPERTIES TIMEOUT 600
                      ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+
+# The farm's plumbing: the tile store, the coordinator's waits, the worker's tile batches.
+add_executable(farm_plumbing_test farm_plumbing_test.cpp)
+target_link_libraries(farm_plumbing_test PRIVATE reyes_coordinator_lib reyes_worker_lib
+                      GTest::gtest_main)
+gtest_discover_tests(farm_plumbing_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
