@@ -434,8 +434,9 @@ Status WorkersServiceImpl::CompleteBucket(grpc::ServerContext* ctx,
                                           const v1::CompleteBucketRequest* req,
                                           v1::CompleteBucketResponse* resp) {
   if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
-  if (Status st = store_tile(*req); !st.ok()) return st;
-  answer_tile(*req, jobs_->complete_all({delivery_of(*req)}).front(), resp);
+  std::vector<Tile> decoded(1);
+  if (Status st = store_tile(*req, &decoded[0]); !st.ok()) return st;
+  answer_tile(*req, record(decoded, {delivery_of(*req)}).front(), resp);
   return Status::OK;
 }
 
@@ -446,13 +447,16 @@ Status WorkersServiceImpl::CompleteBuckets(grpc::ServerContext* ctx,
                                            v1::CompleteBucketsResponse* resp) {
   if (Status st = cfg_->worker_tokens.check(ctx); !st.ok()) return st;
   std::vector<TileDelivery> stored;
+  std::vector<Tile> decoded;
   std::vector<int> which;  // the index of each stored tile in the request
   for (int i = 0; i < req->tiles_size(); ++i) {
     const auto& tile = req->tiles(i);
     auto* r = resp->add_results();
-    Status st = store_tile(tile);
+    Tile t;
+    Status st = store_tile(tile, &t);
     if (st.ok()) {
       stored.push_back(delivery_of(tile));
+      decoded.push_back(std::move(t));
       which.push_back(i);
       continue;
     }
@@ -464,13 +468,22 @@ Status WorkersServiceImpl::CompleteBuckets(grpc::ServerContext* ctx,
                  st.error_code() == StatusCode::UNAVAILABLE);
   }
   if (stored.empty()) return Status::OK;
-  std::vector<CompleteResult> results = jobs_->complete_all(stored);
+  std::vector<CompleteResult> results = record(decoded, stored);
   for (size_t k = 0; k < which.size(); ++k)
     answer_tile(req->tiles(which[k]), results[k], resp->mutable_results(which[k]));
   return Status::OK;
 }
 
-Status WorkersServiceImpl::store_tile(const v1::CompleteBucketRequest& req) {
+std::vector<CompleteResult> WorkersServiceImpl::record(std::vector<Tile>& decoded,
+                                                       const std::vector<TileDelivery>& stored) {
+  if (tiles_->kind() != TileStore::Kind::Memory) return jobs_->complete_all(stored);
+  return jobs_->complete_all(stored, [&](size_t i, const FrameSpec& frame) {
+    tiles_->place(stored[i].job_id, stored[i].frame, std::move(decoded[i]),
+                  [&] { return frame_image_for(frame); });
+  });
+}
+
+Status WorkersServiceImpl::store_tile(const v1::CompleteBucketRequest& req, Tile* decoded) {
   if (sha256_hex(req.tile()) != req.tile_digest())
     return Status(StatusCode::INVALID_ARGUMENT, "tile does not match its digest");
   auto found = jobs_->bucket_rect(req.job_id(), req.frame(), req.bucket());
@@ -493,6 +506,7 @@ Status WorkersServiceImpl::store_tile(const v1::CompleteBucketRequest& req) {
     return is_disk_full_errno(write_errno)
                ? Status(StatusCode::RESOURCE_EXHAUSTED, data_dir_full("cannot store the tile"))
                : Status(StatusCode::INTERNAL, "cannot store tile");
+  *decoded = std::move(*tile);
   return Status::OK;
 }
 

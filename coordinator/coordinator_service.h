@@ -83,7 +83,10 @@ class WorkersServiceImpl final : public reyes::v1::Workers::Service {
 
  private:
   // Checks one tile (digest, lease, rectangle) and stores it durably; the caller records it.
-  grpc::Status store_tile(const v1::CompleteBucketRequest& req);
+  grpc::Status store_tile(const v1::CompleteBucketRequest& req, Tile* decoded);
+  // Records stored tiles (one commit); in memory, each accepted one is placed into its frame.
+  std::vector<CompleteResult> record(std::vector<Tile>& decoded,
+                                     const std::vector<TileDelivery>& stored);
   // The answer for a recorded tile (and its warnings and counters).
   void answer_tile(const v1::CompleteBucketRequest& req, const CompleteResult& r,
                    v1::CompleteBucketResponse* resp);

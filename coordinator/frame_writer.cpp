@@ -1,6 +1,7 @@
 #include "coordinator/frame_writer.h"
 
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include "common/bundle/blob_store.h"
@@ -56,11 +57,15 @@ std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& 
   return out;
 }
 
-std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const TileStore& tiles,
-                                     const JobRec& job, int frame) {
+FrameImage frame_image_for(const FrameSpec& f) {
+  return FrameImage(f.image, display_aov_floats(f.options.displays),
+                    wants_deep(f.options.displays));
+}
+
+// Every tile of the frame, read back from the store.
+static FrameImage assemble_frame(const TileStore& tiles, const JobRec& job, int frame) {
   const FrameRec& fr = job.frames.at(frame);
-  FrameImage image(fr.spec.image, display_aov_floats(fr.spec.options.displays),
-                   wants_deep(fr.spec.options.displays));
+  FrameImage image = frame_image_for(fr.spec);
   for (size_t k = 0; k < fr.buckets.size(); ++k) {
     const BucketRec& b = fr.buckets[k];
     auto bytes = tiles.get({job.id, frame, static_cast<int>(k), b.tile_digest});
@@ -71,6 +76,16 @@ std::vector<std::string> write_frame(const std::filesystem::path& data_dir, cons
       throw std::runtime_error("tile of bucket " + std::to_string(k) + ": " + err);
     image.place(std::move(*tile));
   }
+  return image;
+}
+
+std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const TileStore& tiles,
+                                     const JobRec& job, int frame) {
+  const FrameRec& fr = job.frames.at(frame);
+  // In memory the tiles are already placed; files are read back.
+  std::optional<FrameImage> assembled;
+  const FrameImage* image = tiles.frame_image(job.id, frame);
+  if (!image) image = &assembled.emplace(assemble_frame(tiles, job, frame));
   std::string stem = std::filesystem::path(job.manifest.scene).stem().string();
   auto names = output_names(job.frames, stem)[frame];
   auto displays = displays_of(fr.spec, stem);
@@ -80,7 +95,7 @@ std::vector<std::string> write_frame(const std::filesystem::path& data_dir, cons
     std::filesystem::path tmp = dir / (".partial-" + names[i]);
     // Write through OpenImageIO to a temporary name, then rename: readers never see half a file.
     DisplaySpec d = displays[i];
-    write_display(image, d, fr.spec.options, tmp.string());
+    write_display(*image, d, fr.spec.options, tmp.string());
     std::filesystem::rename(tmp, dir / names[i]);
   }
   return names;

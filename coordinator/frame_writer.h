@@ -15,6 +15,9 @@ namespace reyes {
 std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& frames,
                                                    const std::string& scene_stem);
 
+// An empty image of the frame, as its tiles are placed into.
+FrameImage frame_image_for(const FrameSpec& frame);
+
 // Returns the names written; throws std::runtime_error when a tile is missing or corrupt
 // or an image cannot be written.
 std::vector<std::string> write_frame(const std::filesystem::path& data_dir, const TileStore& tiles,

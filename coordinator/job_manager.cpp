@@ -613,11 +613,16 @@ CompleteResult JobManager::complete(const std::string& worker_id, const std::str
   return complete_all({{worker_id, lease_id, job_id, frame, bucket, digest, counters}}).front();
 }
 
-std::vector<CompleteResult> JobManager::complete_all(const std::vector<TileDelivery>& tiles) {
+std::vector<CompleteResult> JobManager::complete_all(const std::vector<TileDelivery>& tiles,
+                                                     const OnAccepted& accepted) {
   std::lock_guard lock(mu_);
   std::vector<CompleteResult> out;
   std::vector<JobStore::DoneBucket> done;
-  for (const TileDelivery& t : tiles) out.push_back(complete_locked(t, done));
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    out.push_back(complete_locked(tiles[i], done));
+    if (out.back().accepted && accepted)
+      accepted(i, find_locked(tiles[i].job_id)->frames[tiles[i].frame].spec);
+  }
   if (store_ && !done.empty()) store_->set_buckets_done(done);
   return out;
 }

@@ -99,8 +99,11 @@ class JobManager {
                           const std::string& job_id, int frame, int bucket,
                           const std::string& tile_digest, const RenderCounters& counters = {});
   // Several tiles at once, each as complete() takes it, with one commit to the store for
-  // all of them (a worker's batch). Results in order.
-  std::vector<CompleteResult> complete_all(const std::vector<TileDelivery>& tiles);
+  // all of them (a worker's batch). Results in order. `accepted(i, frame)`, when given, runs
+  // for each tile taken, before anyone can see its bucket done (its frame's writer waits).
+  using OnAccepted = std::function<void(size_t index, const FrameSpec& frame)>;
+  std::vector<CompleteResult> complete_all(const std::vector<TileDelivery>& tiles,
+                                           const OnAccepted& accepted = {});
   // A worker gives up buckets of its live lease. A scene failure fails the job only once
   // confirmed (a second worker reports one, or the only live worker reports it again);
   // until then the buckets go back to the queue. Returns why the report was refused, or "".

@@ -15,42 +15,44 @@ std::filesystem::path TileStore::file_path(const std::filesystem::path& data_dir
          (std::to_string(key.bucket) + "-" + key.digest.substr(0, 16) + ".tile");
 }
 
-std::string TileStore::memory_key(const TileKey& key) const {
-  return key.job + "/" + std::to_string(key.frame) + "/" + std::to_string(key.bucket) + "-" +
-         key.digest;
+bool TileStore::put(const TileKey& key, const std::string& bytes, int* error_number) {
+  if (kind_ == Kind::Memory) return true;
+  return has(key) || write_file_durably(file_path(data_dir_, key), bytes, fsync_, error_number);
 }
 
 bool TileStore::has(const TileKey& key) const {
-  if (kind_ == Kind::Files) {
-    std::error_code ec;
-    return std::filesystem::is_regular_file(file_path(data_dir_, key), ec);
-  }
-  std::lock_guard lock(mu_);
-  return memory_.count(memory_key(key)) > 0;
-}
-
-bool TileStore::put(const TileKey& key, const std::string& bytes, int* error_number) {
-  if (kind_ == Kind::Files)
-    return has(key) || write_file_durably(file_path(data_dir_, key), bytes, fsync_, error_number);
-  std::lock_guard lock(mu_);
-  if (!written_frames_.count({key.job, key.frame})) memory_.try_emplace(memory_key(key), bytes);
-  return true;
+  if (kind_ == Kind::Memory) return false;
+  std::error_code ec;
+  return std::filesystem::is_regular_file(file_path(data_dir_, key), ec);
 }
 
 std::optional<std::string> TileStore::get(const TileKey& key) const {
-  if (kind_ == Kind::Files) return read_whole_file(file_path(data_dir_, key));
+  if (kind_ == Kind::Memory) return std::nullopt;
+  return read_whole_file(file_path(data_dir_, key));
+}
+
+void TileStore::place(const std::string& job, int frame, Tile tile,
+                      const std::function<FrameImage()>& make_image) {
+  if (kind_ != Kind::Memory) return;
   std::lock_guard lock(mu_);
-  auto it = memory_.find(memory_key(key));
-  if (it == memory_.end()) return std::nullopt;
-  return it->second;
+  const FrameId id{job, frame};
+  if (written_.count(id)) return;
+  auto& image = images_[id];
+  if (!image) image = std::make_unique<FrameImage>(make_image());
+  image->place(std::move(tile));
+}
+
+const FrameImage* TileStore::frame_image(const std::string& job, int frame) const {
+  std::lock_guard lock(mu_);
+  auto it = images_.find({job, frame});
+  return it == images_.end() ? nullptr : it->second.get();
 }
 
 void TileStore::frame_written(const std::string& job, int frame) {
-  if (kind_ == Kind::Files) return;
+  if (kind_ != Kind::Memory) return;
   std::lock_guard lock(mu_);
-  written_frames_.insert({job, frame});
-  const std::string prefix = job + "/" + std::to_string(frame) + "/";
-  std::erase_if(memory_, [&](const auto& kv) { return kv.first.rfind(prefix, 0) == 0; });
+  written_.insert({job, frame});
+  images_.erase({job, frame});
 }
 
 }  // namespace reyes

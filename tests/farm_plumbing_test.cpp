@@ -41,21 +41,39 @@ TEST(TileStore, FilesKeepTilesWhereARestartFindsThem) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(TileStore, MemoryFreesAWrittenFrameAndKeepsNoLateTileOfIt) {
+Tile solid_tile(const PixelRect& r, float v) {
+  Tile t;
+  t.rect = r;
+  t.rgba.assign(t.pixels() * 4, v);
+  t.z.assign(t.pixels(), 1.0f);
+  return t;
+}
+
+TEST(TileStore, MemoryPlacesAcceptedTilesIntoTheFrameAndFreesItOnceWritten) {
   const auto dir = fresh_dir("tile-store-memory");
   TileStore store(dir, TileStore::Kind::Memory, false);
-  const TileKey a{"j1", 0, 0, std::string(64, 'a')}, b{"j1", 1, 0, std::string(64, 'b')};
   int err = 0;
-  ASSERT_TRUE(store.put(a, "frame 0", &err));
-  ASSERT_TRUE(store.put(b, "frame 1", &err));
-  EXPECT_TRUE(store.has(a));
-  EXPECT_EQ(store.get(b).value_or(""), "frame 1");
-  EXPECT_FALSE(store.get({"j1", 0, 0, std::string(64, 'c')}));  // another digest
+  EXPECT_TRUE(store.put({"j1", 0, 0, "d"}, "bytes", &err));  // nothing kept before acceptance
+  EXPECT_FALSE(store.has({"j1", 0, 0, "d"}));
+  int images_made = 0;
+  auto make = [&] {
+    ++images_made;
+    return FrameImage(PixelRect{0, 0, 4, 2});
+  };
+  EXPECT_EQ(store.frame_image("j1", 0), nullptr);
+  store.place("j1", 0, solid_tile({0, 0, 2, 2}, 0.25f), make);
+  store.place("j1", 0, solid_tile({2, 0, 4, 2}, 0.75f), make);
+  store.place("j1", 1, solid_tile({0, 0, 2, 2}, 0.5f), [] { return FrameImage({0, 0, 2, 2}); });
+  EXPECT_EQ(images_made, 1);  // one image for the frame, made by its first tile
+  const FrameImage* image = store.frame_image("j1", 0);
+  ASSERT_NE(image, nullptr);
+  EXPECT_EQ(image->rgba()[0], 0.25f);            // pixel (0, 0)
+  EXPECT_EQ(image->rgba()[(4 + 3) * 4], 0.75f);  // pixel (3, 1)
   store.frame_written("j1", 0);
-  EXPECT_FALSE(store.has(a));
-  EXPECT_TRUE(store.has(b));  // other frames keep theirs
-  ASSERT_TRUE(store.put(a, "a duplicate after the write", &err));
-  EXPECT_FALSE(store.has(a));
+  EXPECT_EQ(store.frame_image("j1", 0), nullptr);
+  store.place("j1", 0, solid_tile({0, 0, 2, 2}, 1.0f), make);  // a late duplicate
+  EXPECT_EQ(store.frame_image("j1", 0), nullptr);
+  EXPECT_NE(store.frame_image("j1", 1), nullptr);        // other frames keep theirs
   EXPECT_FALSE(std::filesystem::exists(dir / "tiles"));  // nothing on disk
 }
 
@@ -70,7 +88,8 @@ std::vector<FrameSpec> one_frame() {
 struct Waits : ::testing::Test {
   std::unique_ptr<JobManager> jm;
   void SetUp() override {
-    jm = std::make_unique<JobManager>(SchedulerConfig{}, nullptr, [] { return 1000.0; }, "v");
+    jm = std::make_unique<JobManager>(
+        SchedulerConfig{}, nullptr, [] { return 1000.0; }, "v");
   }
 };
 
@@ -133,7 +152,8 @@ TEST(Outbox, TilesOfAFewMillisecondsGoInOneCallAndCloseSendsAtOnce) {
   };
   Outbox::Limits limits;
   limits.linger_seconds = 2.0;  // long, so the batch is certain; close() must not wait it out
-  Outbox box(send, [](const std::string&) { return false; }, limits);
+  Outbox box(
+      send, [](const std::string&) { return false; }, limits);
   for (int b = 0; b < 5; ++b) box.push(tile(b), [&] { ++settled; });
   const auto t0 = Clock::now();
   box.close();
@@ -153,7 +173,8 @@ TEST(Outbox, AFullBatchGoesWithoutLingering) {
   Outbox::Limits limits;
   limits.linger_seconds = 30.0;
   limits.max_tiles = 3;
-  Outbox box(send, [](const std::string&) { return false; }, limits);
+  Outbox box(
+      send, [](const std::string&) { return false; }, limits);
   std::atomic<int> settled{0};
   for (int b = 0; b < 3; ++b) box.push(tile(b), [&] { ++settled; });
   for (int i = 0; i < 200 && settled.load() < 3; ++i) std::this_thread::sleep_for(milliseconds(10));
