@@ -183,3 +183,8 @@ add_executable(farm_plumbing_test farm_plumbing_test.cpp)
 target_link_libraries(farm_plumbing_test PRIVATE reyes_coordinator_lib reyes_worker_lib
                       GTest::gtest_main)
 gtest_discover_tests(farm_plumbing_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+add_executable(block_vector_test block_vector_test.cpp)
+target_link_libraries(block_vector_test PRIVATE GTest::gtest_main)
+target_include_directories(block_vector_test PRIVATE ${PROJECT_SOURCE_DIR})
+gtest_discover_tests(block_vector_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)

@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/core/block_vector.h"
 #include "common/core/box.h"
 #include "common/core/dissolve.h"
 #include "common/geometry/shape.h"
@@ -202,7 +203,7 @@ class SampleBuffer {
   int32_t free_ = -1;
   std::vector<int32_t> scratch_;
   std::vector<uint16_t> count_;
-  std::vector<Fragment> pool_;
+  BlockVector<Fragment> pool_;  // in blocks: growing never copies the A-buffer
   uint32_t order_ = 0;
   uint16_t solid_ = 0;      // the solid leaf of the grid being inserted
   uint16_t solid_tag_ = 0;  // and with the facing of the micropolygon being inserted
