@@ -316,7 +316,9 @@ int run_embedded_render(const RenderCommandOptions& opt) {
     cc.listen = "127.0.0.1:0";
     cc.data_dir = tmp / "coordinator";
     cc.tiles_in_memory = true;  // the folder goes with this process: no tile files
-    cc.analysis.child_binary = "/proc/self/exe";  // reyes's main() runs the analysis child
+    // The user's own scene, analysed in this process as `--local` reads it (no child process
+    // to start: 40 to 90 ms of every render), without the memory and time caps a shared
+    // coordinator puts on scenes from others.
     cc.analysis.shader_cache_dir = opt.shader_cache.empty() ? "off" : opt.shader_cache;
     Coordinator coord(cc);
     std::string err;

@@ -13,11 +13,8 @@
 #include "cli/shader_command.h"
 #include "common/image/oiio_module.h"
 #include "common/sl/compile_cache.h"
-#include "coordinator/analysis_child.h"
 
 int main(int argc, char** argv) {
-  // The embedded farm's coordinator analyses scenes in a child process of this binary.
-  if (int rc = 0; reyes::run_analysis_child_if_asked(argc, argv, &rc)) return rc;
   CLI::App app{"reyes: a RenderMan-style REYES renderer and render farm client"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("reyes ") + REYES_VERSION);

@@ -4,7 +4,7 @@
 // the bundle DATA_DIR/scenes/KEY.manifest names from DATA_DIR/blobs, analyses its scene
 // and writes DATA_DIR/scenes/KEY.analysis (frame_summary text). Exit 0: analysed (the
 // scene may have errors, kept in the file); 2: the bundle could not be unpacked.
-// Both reyes and reyes-coordinator run it, so the embedded farm needs no other binary.
+// reyes-coordinator runs it (the embedded farm of `reyes render` analyses in its own process).
 namespace reyes {
 
 inline constexpr const char* kAnalysisChildArg = "__analyze-scene";

@@ -23,8 +23,8 @@ struct AnalysisCaps {
   long long max_buckets_per_job = 1 << 22;    // --max-buckets-per-job
   int max_running = 2;                        // analyses at once; more wait their turn
   // The binary to run as the analysis child: one whose main() calls
-  // run_analysis_child_if_asked (reyes, reyes-coordinator). Empty: analysed in this
-  // process without the memory and time caps (tests that embed a coordinator).
+  // run_analysis_child_if_asked (reyes-coordinator). Empty: analysed in this process
+  // without the memory and time caps (the embedded farm, tests that embed a coordinator).
   std::string child_binary;
   // Compiled shaders, shared by every analysis (compile_cache.h): empty is
   // <data dir>/shaders, "off" none.
