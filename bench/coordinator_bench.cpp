@@ -75,6 +75,7 @@ void BM_CoordinatorLeasesOverGrpc(benchmark::State& state) {
     cfg.listen = "127.0.0.1:0";
     cfg.data_dir = dir;
     cfg.scheduler.max_buckets_per_lease = 1;
+    cfg.idle_lease_wait_ms = 0;  // a light worker stops at its first empty answer: no wait
     Coordinator coord(cfg);
     std::string err;
     if (!coord.start(&err)) {

@@ -57,6 +57,9 @@ struct CoordinatorConfig {
   AnalysisCaps analysis;
   // WatchJob streams at once (each holds a server thread).
   int max_watchers = 256;
+  // A lease request that finds no work waits this long for some to be added before it
+  // answers "nothing" (holding a server thread meanwhile); 0: it answers at once.
+  int idle_lease_wait_ms = 250;
 };
 
 // True unless `listen` (host:port) is a loopback address.

@@ -363,10 +363,10 @@ Status WorkersServiceImpl::LeaseBuckets(grpc::ServerContext* ctx, const v1::Leas
   const unsigned long long work = jobs_->work_added();
   auto g = jobs_->lease(req->worker_id(), req->max_buckets(), &unknown);
   if (unknown) return Status(StatusCode::NOT_FOUND, "unknown worker; register again");
-  if (!g) {
+  if (!g && cfg_->idle_lease_wait_ms > 0) {
     // Nothing now: the call waits for work to be added (a job analysed, buckets put back)
     // and asks once more, so an idle worker starts at once and asks about 3 times a second.
-    jobs_->wait_work(work, std::chrono::milliseconds(250));
+    jobs_->wait_work(work, std::chrono::milliseconds(cfg_->idle_lease_wait_ms));
     g = jobs_->lease(req->worker_id(), req->max_buckets(), &unknown);
   }
   if (unknown) return Status(StatusCode::NOT_FOUND, "unknown worker; register again");
