@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
       so.progress = !quiet;
       return reyes::run_submit(so);
     }
-    if (!local) return reyes::run_embedded_render(render);  // it loads OpenImageIO itself
+    if (!local) return reyes::run_embedded_render(render);  // loads OpenImageIO to write
     reyes::ImageModulePreload preload;
     return reyes::run_render_command(render);
   }
