@@ -857,18 +857,22 @@ unsigned long long JobManager::generation() const {
   return generation_;
 }
 
+unsigned long long JobManager::wait_moved(const unsigned long long& counter,
+                                          unsigned long long seen,
+                                          std::chrono::milliseconds max) const {
+  std::unique_lock lock(mu_);
+  changed_.wait_for(lock, max, [&] { return counter != seen || waits_stopped_; });
+  return counter;
+}
+
 unsigned long long JobManager::wait_change(unsigned long long seen,
                                            std::chrono::milliseconds max) const {
-  std::unique_lock lock(mu_);
-  changed_.wait_for(lock, max, [&] { return generation_ != seen || waits_stopped_; });
-  return generation_;
+  return wait_moved(generation_, seen, max);
 }
 
 unsigned long long JobManager::wait_frame_complete(unsigned long long seen,
                                                    std::chrono::milliseconds max) const {
-  std::unique_lock lock(mu_);
-  changed_.wait_for(lock, max, [&] { return frames_completed_ != seen || waits_stopped_; });
-  return frames_completed_;
+  return wait_moved(frames_completed_, seen, max);
 }
 
 unsigned long long JobManager::work_added() const {
@@ -877,8 +881,7 @@ unsigned long long JobManager::work_added() const {
 }
 
 void JobManager::wait_work(unsigned long long seen, std::chrono::milliseconds max) const {
-  std::unique_lock lock(mu_);
-  changed_.wait_for(lock, max, [&] { return work_added_ != seen || waits_stopped_; });
+  wait_moved(work_added_, seen, max);
 }
 
 void JobManager::stop_waits() {

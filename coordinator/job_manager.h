@@ -215,6 +215,10 @@ class JobManager {
     ++generation_;
     changed_.notify_all();
   }
+  // Waits (locking mu_) until `counter`, one of the counters below, differs from `seen`, the
+  // waits are stopped, or `max` has passed; returns the counter then.
+  unsigned long long wait_moved(const unsigned long long& counter, unsigned long long seen,
+                                std::chrono::milliseconds max) const;
   void work_added_locked() {
     ++work_added_;
     changed_.notify_all();
