@@ -58,8 +58,8 @@ std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& 
 }
 
 FrameImage frame_image_for(const FrameSpec& f) {
-  return FrameImage(f.image, display_aov_floats(f.options.displays),
-                    wants_deep(f.options.displays));
+  return FrameImage(f.image, display_aov_floats(f.options.displays), wants_deep(f.options.displays),
+                    wants_depth(f.options.displays));
 }
 
 // Every tile of the frame, read back from the store.

@@ -111,6 +111,7 @@ TEST(Determinism, OcclusionCullingChangesNoByte) {
 
 TEST(Determinism, RenderingTwiceGivesTheSameBytes) {
   auto a = test::render_text(kScene), b = test::render_text(kScene);
+  ASSERT_FALSE(a.frame.image.z().empty());
   EXPECT_EQ(a.frame.image.rgba(), b.frame.image.rgba());
   EXPECT_EQ(a.frame.image.z(), b.frame.image.z());
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "common/reyes/pixel_filter.h"
 #include "tests/test_util.h"
@@ -154,6 +155,28 @@ TEST(AnalyticImage, OnePixelImageWithGridsizeOneStillCovers) {
 
 // The array form the resolve uses (a table for the gaussian) against the one-value form,
 // over every filter's support and beyond it.
+// A frame keeps its pixels' depths only for a display that writes them; the depths it keeps
+// are the disk's.
+TEST(AnalyticImage, FrameKeepsDepthOnlyForADisplayThatWritesIt) {
+  const std::string world = "WorldBegin\nTranslate 0 0 5\nDisk 0 60 360\nWorldEnd\n";
+  for (const char* display : {"rgba", "rgbaz", "z"}) {
+    const std::string rib =
+        std::string(kOrtho200) + "Display \"out.tif\" \"file\" \"" + display + "\"\n" + world;
+    Diagnostics diag;
+    BuildResult built = test::load_text(rib, diag);
+    ASSERT_TRUE(built.ok() && !built.frames.empty());
+    const FrameResult frame = render_frame(*built.frames[0], RenderSettings{});
+    const std::vector<float>& z = frame.image.z();
+    if (std::string(display) == "rgba") {
+      EXPECT_TRUE(z.empty());
+      continue;
+    }
+    ASSERT_EQ(z.size(), 200u * 200u) << display;
+    EXPECT_FLOAT_EQ(z[100 * 200 + 100], 5.0f) << display;
+    EXPECT_EQ(z[0], std::numeric_limits<float>::infinity()) << display;
+  }
+}
+
 TEST(PixelFilter, ArrayWeightsMatchTheOneValueForm) {
   for (FilterKind kind : {FilterKind::Box, FilterKind::Triangle, FilterKind::Gaussian,
                           FilterKind::CatmullRom, FilterKind::Sinc, FilterKind::Mitchell})

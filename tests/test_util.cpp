@@ -14,6 +14,7 @@ Rendered render_text(const std::string& rib, RenderSettings settings) {
   EXPECT_TRUE(r.built.ok()) << (r.built.errors.empty() ? "" : r.built.errors[0]);
   EXPECT_FALSE(r.built.frames.empty()) << "the scene has no frame";
   if (r.built.frames.empty()) return r;
+  settings.keep_depth = true;  // tests compare depths that no display writes
   r.frame = render_frame(*r.built.frames[0], settings);
   r.warnings = diag.warnings();
   return r;

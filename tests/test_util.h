@@ -15,7 +15,8 @@ struct Rendered {
   std::vector<std::string> warnings;
 };
 
-// Parses and renders the first frame of `rib`; fails the test on scene errors.
+// Parses and renders the first frame of `rib` (its image keeps depth); fails the test on
+// scene errors.
 Rendered render_text(const std::string& rib, RenderSettings settings = {});
 
 // Parses only.

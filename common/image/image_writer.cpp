@@ -143,12 +143,25 @@ void write_image_file(const FrameImage& image, const DisplaySpec& d, const Optio
   add_provenance(spec);
 
   const uint32_t seed = mix32(0xd17u + static_cast<uint32_t>(opt.frame_number));
+  // Each value goes straight into the buffer of the file's own type (no wider copy of the
+  // frame beside it).
   std::vector<float> fdata;
-  std::vector<uint16_t> idata;
+  std::vector<uint16_t> wide;
+  std::vector<uint8_t> bytes;
+  const size_t count = size_t(W) * H * C;
   if (as_float)
-    fdata.resize(size_t(W) * H * C);
+    fdata.resize(count);
+  else if (spec.type == ImageFileSpec::Type::UInt16)
+    wide.resize(count);
   else
-    idata.resize(size_t(W) * H * C);
+    bytes.resize(count);
+  auto store_int = [&](size_t o, float v) {  // as a 16-bit value first, as it always was
+    const auto u = static_cast<uint16_t>(v);
+    if (wide.empty())
+      bytes[o] = static_cast<uint8_t>(u);
+    else
+      wide[o] = u;
+  };
   const float inv_gamma = 1.0f / opt.gamma;
   for (int y = 0; y < H; ++y)
     for (int x = 0; x < W; ++x) {
@@ -168,11 +181,12 @@ void write_image_file(const FrameImage& image, const DisplaySpec& d, const Optio
           }
         }
         size_t o = p * C + c;
-        if (as_float || chans[c] == 4) {
-          if (as_float)
-            fdata[o] = v;
-          else
-            idata[o] = static_cast<uint16_t>(std::clamp(v, q.min, q.max));
+        if (as_float) {
+          fdata[o] = v;
+          continue;
+        }
+        if (chans[c] == 4) {
+          store_int(o, std::clamp(v, q.min, q.max));
           continue;
         }
         float dither = 0.0f;
@@ -182,15 +196,12 @@ void write_image_file(const FrameImage& image, const DisplaySpec& d, const Optio
           dither = q.dither * (2.0f * u - 1.0f);
         }
         float qv = std::round(q.zero + (q.one - q.zero) * v + dither);
-        idata[o] = static_cast<uint16_t>(std::clamp(qv, q.min, q.max));
+        store_int(o, std::clamp(qv, q.min, q.max));
       }
     }
-  std::vector<uint8_t> bytes;
-  if (spec.type == ImageFileSpec::Type::UInt8) bytes.assign(idata.begin(), idata.end());
-  const void* pixels = as_float ? static_cast<const void*>(fdata.data())
-                       : spec.type == ImageFileSpec::Type::UInt8
-                           ? static_cast<const void*>(bytes.data())
-                           : static_cast<const void*>(idata.data());
+  const void* pixels = as_float       ? static_cast<const void*>(fdata.data())
+                       : wide.empty() ? static_cast<const void*>(bytes.data())
+                                      : static_cast<const void*>(wide.data());
   // Plain TIFFs and flat EXRs without OpenImageIO (tiff_writer.h, exr_writer.h): a frame that
   // reads no map never loads it.
   std::string err;

@@ -5,10 +5,10 @@
 
 namespace reyes {
 
-FrameImage::FrameImage(const PixelRect& rect, int aov_floats, bool deep)
+FrameImage::FrameImage(const PixelRect& rect, int aov_floats, bool deep, bool depth)
     : rect_(rect),
       rgba_(size_t(rect.width()) * rect.height() * 4, 0.0f),
-      z_(size_t(rect.width()) * rect.height(), std::numeric_limits<float>::infinity()),
+      z_(depth ? size_t(rect.width()) * rect.height() : 0, std::numeric_limits<float>::infinity()),
       aov_floats_(aov_floats),
       aov_(size_t(rect.width()) * rect.height() * aov_floats, 0.0f),
       keeps_deep_(deep) {}
@@ -34,7 +34,7 @@ void FrameImage::place(const Tile& t) {
       size_t src = size_t(y - t.rect.y0) * t.rect.width() + (x - t.rect.x0);
       size_t dst = size_t(y - rect_.y0) * W + (x - rect_.x0);
       std::copy_n(&t.rgba[src * 4], 4, &rgba_[dst * 4]);
-      z_[dst] = t.z[src];
+      if (!z_.empty()) z_[dst] = t.z[src];
       // A tile made without the frame's AOVs leaves them 0.
       if (aov_floats_ > 0 && t.aov_floats == aov_floats_)
         std::copy_n(&t.aov[src * aov_floats_], aov_floats_, &aov_[dst * aov_floats_]);

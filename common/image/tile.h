@@ -24,8 +24,10 @@ struct Tile {
 class FrameImage {
  public:
   FrameImage() = default;
-  // `deep`: the frame keeps its tiles' deep pixels (a deepexr Display writes them).
-  explicit FrameImage(const PixelRect& rect, int aov_floats = 0, bool deep = false);
+  // `deep`: the frame keeps its tiles' deep pixels (a deepexr Display writes them); `depth`:
+  // it keeps their depth (else z() is empty: a 1920x1080 frame's depth is 8 MB).
+  explicit FrameImage(const PixelRect& rect, int aov_floats = 0, bool deep = false,
+                      bool depth = true);
   // Placement only: tiles hold final pixels, so stitching has no seams to blend.
   void place(const Tile& tile);
   // The same, keeping the tile's deep pixels without a copy.
@@ -34,7 +36,7 @@ class FrameImage {
   DeepPixels deep() const;
   const PixelRect& rect() const { return rect_; }
   const std::vector<float>& rgba() const { return rgba_; }
-  const std::vector<float>& z() const { return z_; }
+  const std::vector<float>& z() const { return z_; }  // empty when not kept
   int aov_floats() const { return aov_floats_; }
   const std::vector<float>& aov() const { return aov_; }
 

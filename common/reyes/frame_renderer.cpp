@@ -29,8 +29,9 @@ FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
   const Limits& L = scene.options.limits;
   int bw = settings.bucket_size.value_or(L.bucket_w),
       bh = settings.bucket_size.value_or(L.bucket_h);
+  const auto& displays = scene.options.displays;
   FrameResult result{FrameImage(scene.camera.image_rect(), scene.options.aov_floats(),
-                                wants_deep(scene.options.displays)),
+                                wants_deep(displays), settings.keep_depth || wants_depth(displays)),
                      {},
                      0,
                      0};

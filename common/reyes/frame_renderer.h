@@ -27,6 +27,8 @@ struct RenderSettings {
   // Occlusion culling of pieces behind what a bucket already holds (false: none; the same
   // bytes either way).
   bool cull_hidden = true;
+  // The frame's image keeps each pixel's depth even when no display writes it (tests).
+  bool keep_depth = false;
   // The texture layer of the process (one per render or worker); nullptr: render_frame makes
   // one for the frame.
   TextureLayer* textures = nullptr;

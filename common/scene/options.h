@@ -58,6 +58,14 @@ inline bool wants_deep(const std::vector<DisplaySpec>& displays) {
                      [](const DisplaySpec& d) { return d.is_deep(); });
 }
 
+// Whether a frame's image keeps each pixel's depth: only when a display writes it (a "z" in its
+// mode, a depth image or a shadow map); tiles carry it either way.
+inline bool wants_depth(const std::vector<DisplaySpec>& displays) {
+  return std::any_of(displays.begin(), displays.end(), [](const DisplaySpec& d) {
+    return d.mode.find('z') != std::string::npos || d.type == "zfile" || d.type == "shadow";
+  });
+}
+
 // AOV floats per pixel that a frame's displays need (their tiles carry this many).
 inline int display_aov_floats(const std::vector<DisplaySpec>& displays) {
   int n = 0;
