@@ -39,6 +39,8 @@ set(REYES_UNIT_TESTS
   split_cache_test
   watertight_test
   claim_scan_test
+  claim_values_test
+  gaussian_weights_test
 )
 include(GoogleTest)
 # deep_test reads deep images back with OpenEXR itself.
@@ -49,6 +51,9 @@ foreach(t ${REYES_UNIT_TESTS})
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
 target_link_libraries(deep_test PRIVATE PkgConfig::OPENEXR)
+# The scalar reference of the hider's SIMD values, in the same arithmetic (no fused multiply-adds).
+set_source_files_properties(claim_values_test.cpp gaussian_weights_test.cpp PROPERTIES
+  COMPILE_OPTIONS -ffp-contract=off)
 
 add_executable(make_tasks_test make_tasks_test.cpp)
 target_link_libraries(make_tasks_test PRIVATE reyes_coordinator_lib GTest::gtest_main)

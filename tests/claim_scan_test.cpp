@@ -22,6 +22,11 @@ bool holds(const BoxF& b, float x, float y) {
   return x >= b.x0 && x <= b.x1 && y >= b.y0 && y <= b.y1;
 }
 
+struct Claim {
+  uint32_t index, first;
+  bool operator==(const Claim&) const = default;
+};
+
 std::vector<Claim> reference(const PairTest& t, const RowRun& r) {
   std::vector<Claim> out;
   for (size_t p = 0; p < r.pixels; ++p)
@@ -31,7 +36,7 @@ std::vector<Claim> reference(const PairTest& t, const RowRun& r) {
       const bool first = claims(t.diag, x, y);
       const bool in1 = first && holds(t.box1, x, y) && claims(t.a1, x, y) && claims(t.b1, x, y);
       const bool in2 = !first && holds(t.box2, x, y) && claims(t.a2, x, y) && claims(t.b2, x, y);
-      if (in1 || in2) out.push_back(Claim{uint32_t(p), uint32_t(i), in1});
+      if (in1 || in2) out.push_back(Claim{uint32_t(p * r.stride + i), in1 ? 1u : 0u});
     }
   return out;
 }
@@ -95,14 +100,12 @@ TEST(ClaimScan, EveryTargetClaimsWhatTheScalarRuleClaims) {
     claimed += want.size();
     for (int64_t target : targets) {
       hwy::SetSupportedTargetsForTest(target);
-      std::vector<Claim> got(pixels * n);
-      got.resize(claim_row(t, run, got.data()));
-      ASSERT_EQ(got.size(), want.size()) << hwy::TargetName(target) << " trial " << trial;
-      for (size_t h = 0; h < got.size(); ++h) {
-        EXPECT_EQ(got[h].pixel, want[h].pixel) << hwy::TargetName(target) << " trial " << trial;
-        EXPECT_EQ(got[h].sample, want[h].sample) << hwy::TargetName(target) << " trial " << trial;
-        EXPECT_EQ(got[h].first, want[h].first) << hwy::TargetName(target) << " trial " << trial;
-      }
+      std::vector<uint32_t> index(pixels * n), first(pixels * n);
+      const size_t found = claim_row(t, run, {index.data(), first.data()});
+      ASSERT_EQ(found, want.size()) << hwy::TargetName(target) << " trial " << trial;
+      for (size_t h = 0; h < found; ++h)
+        EXPECT_EQ((Claim{index[h], first[h]}), want[h])
+            << hwy::TargetName(target) << " trial " << trial << " claim " << h;
       ++checked;
     }
   }

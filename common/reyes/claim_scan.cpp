@@ -84,7 +84,7 @@ HWY_INLINE V load(const float* p, size_t readable, size_t n) {
   return hn::Load(d, b);
 }
 
-size_t ClaimRow(const PairTest& t, const RowRun& r, Claim* out) {
+size_t ClaimRow(const PairTest& t, const RowRun& r, const ClaimList& out) {
   const D d;
   const size_t N = hn::Lanes(d);
   const PairV test(t);
@@ -104,8 +104,8 @@ size_t ClaimRow(const PairTest& t, const RowRun& r, Claim* out) {
       const uint64_t first = bits_of(in1);
       for (uint64_t bits = first | bits_of(in2); bits; bits &= bits - 1) {
         const int m = __builtin_ctzll(bits);
-        out[count++] =
-            Claim{static_cast<uint32_t>(p), static_cast<uint32_t>(i + m), ((first >> m) & 1) != 0};
+        out.index[count] = static_cast<uint32_t>(at + i + m);
+        out.first[count++] = static_cast<uint32_t>((first >> m) & 1);
       }
     }
   }
@@ -120,7 +120,7 @@ namespace reyes::raster {
 
 HWY_EXPORT(ClaimRow);
 
-size_t claim_row(const PairTest& t, const RowRun& run, Claim* out) {
+size_t claim_row(const PairTest& t, const RowRun& run, const ClaimList& out) {
   return HWY_DYNAMIC_DISPATCH(ClaimRow)(t, run, out);
 }
 

@@ -37,15 +37,17 @@ struct RowRun {
   size_t pixels, stride, n, readable, col_readable;
 };
 
-// A claimed sample: pixel p of the row, sample i of its run, and whether the first triangle
-// (else the second) claims it.
-struct Claim {
-  uint32_t pixel, sample;
-  bool first;
+// Where claim_row writes a row's claims, one entry each: the claimed sample's place in the
+// run (p * stride + i for pixel p's sample i: x[index], y[index]) and whether the first
+// triangle (1, else 0: the second) claims it. Separate arrays, so that the claims' values can
+// be worked out several at a time (claim_values.h).
+struct ClaimList {
+  uint32_t* index;
+  uint32_t* first;
 };
 
 // The claims of a row, in the order of pixel, then sample; out holds pixels * n. Returns
 // their count.
-size_t claim_row(const PairTest& t, const RowRun& run, Claim* out);
+size_t claim_row(const PairTest& t, const RowRun& run, const ClaimList& out);
 
 }  // namespace reyes::raster

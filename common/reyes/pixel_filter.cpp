@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "common/reyes/gaussian_weights.h"
+
 namespace reyes {
 
 namespace {
@@ -63,24 +65,17 @@ void filter_weights_1d(FilterKind kind, float width, const float* d, float* w, s
     for (size_t i = 0; i < n; ++i) w[i] = filter_weight_1d(kind, d[i], width);
     return;
   }
-  // exp(-2 u) at u = (d / h)^2 in [0, 1], tabulated at 1/kSteps and interpolated linearly:
-  // within 5e-7 of the exact value (its second derivative is at most 4), float rounding's
-  // size, for a fraction of an exp per weight.
-  constexpr int kSteps = 1024;
+  // exp(-2 u) at u = (d / h)^2 in [0, 1], tabulated at 1/kGaussianSteps and interpolated
+  // linearly: within 5e-7 of the exact value (its second derivative is at most 4), float
+  // rounding's size, for a fraction of an exp per weight.
   // Made once per process (a constant, not state): every bucket's resolve asks for it.
-  static const std::array<float, kSteps + 2> table = [] {
-    std::array<float, kSteps + 2> t;
-    for (int k = 0; k <= kSteps + 1; ++k) t[k] = std::exp(-2.0f * static_cast<float>(k) / kSteps);
+  static const std::array<float, kGaussianSteps + 2> table = [] {
+    std::array<float, kGaussianSteps + 2> t;
+    for (int k = 0; k <= kGaussianSteps + 1; ++k)
+      t[k] = std::exp(-2.0f * static_cast<float>(k) / kGaussianSteps);
     return t;
   }();
-  const float h = 0.5f * width, inv_h2 = 1.0f / (h * h);
-  for (size_t i = 0; i < n; ++i) {
-    const float u = d[i] * d[i] * inv_h2 * kSteps;
-    const int k = std::min(static_cast<int>(u), kSteps);
-    const float f = u - static_cast<float>(k);
-    const float v = table[k] + f * (table[k + 1] - table[k]);
-    w[i] = std::abs(d[i]) > h ? 0.0f : v;
-  }
+  gaussian_weights(table.data(), 0.5f * width, d, w, n);
 }
 
 float filter_weight(const FilterSpec& f, float dx, float dy) {

@@ -238,7 +238,7 @@ bool SampleBuffer::culled(size_t i, float z) {
   return true;
 }
 
-// Inlined where the hider calls it (sample_hit, insert_blurred), the depth path with it.
+// Inlined where the hider calls it (take_claims, insert_blurred), the depth path with it.
 inline void SampleBuffer::write(size_t i, float z, const Color& C, const Color& O, bool matte,
                                 const float* aov) {
   if (!culled(i, z)) write_unculled(i, z, C, O, matte, aov);
@@ -383,38 +383,68 @@ void SampleBuffer::insert(const Grid& g, const InsertOptions& opt) {
     }
 }
 
-// Inlined into take_claims, its only caller.
-inline void SampleBuffer::sample_hit(const Grid& g, const RasterTriangle& t, size_t si, int px,
-                                     int py, int k, double e01, double e12, int flat, uint8_t keep,
-                                     const InsertOptions& opt) {
-  const int a = t.v[0], b = t.v[1], c = t.v[2];
-  const float l2 = static_cast<float>(e01 * t.inv01), l0 = static_cast<float>(e12 * t.inv12);
-  const float l1 = 1.0f - l0 - l2;
-  const float z = l0 * g.raster[a].z + l1 * g.raster[b].z + l2 * g.raster[c].z;
-  if (z < opt.near_clip || z > opt.far_clip) return;
-  if (keep == 2 && !trim_keeps(g, opt.trim, a, b, c, l0, l1, l2)) return;
-  if (!opt.dissolve.keeps(px, py, k, layout_.per_pixel())) return;  // level-of-detail hook
-  if (culled(si, z)) return;  // hidden: no colours to interpolate
-  const float* aov = aov_at(g, a, b, c, l0, l1, l2, opt.smooth, flat);
-  if (opt.smooth)
-    write_unculled(si, z, blend(g.Ci[a], g.Ci[b], g.Ci[c], l0, l1, l2),
-                   blend(g.Oi[a], g.Oi[b], g.Oi[c], l0, l1, l2), opt.matte, aov);
-  else
-    write_unculled(si, z, g.Ci[flat], g.Oi[flat], opt.matte, aov);
+void SampleBuffer::take_claims(const Grid& g, const RasterTriangle& t1, const RasterTriangle* t2,
+                               const TriangleValues& tv1, const TriangleValues& tv2, size_t found,
+                               int flat, uint8_t keep, const InsertOptions& opt) {
+  const size_t stride = claim_index_.size();
+  float* v = claim_values_.data();
+  const ClaimValueArrays vals{v,
+                              v + stride,
+                              v + 2 * stride,
+                              v + 3 * stride,
+                              {v + 4 * stride, v + 5 * stride, v + 6 * stride},
+                              {v + 7 * stride, v + 8 * stride, v + 9 * stride}};
+  // The depth path keeps no opacity: with nothing else to ask, the nearest are written at once.
+  const bool nearest =
+      !use_fragments_ && aov_floats_ == 0 && depth2_.empty() && keep != 2 && opt.dissolve.whole();
+  claim_values(tv1, tv2, x_.data(), y_.data(), {claim_index_.data(), claim_first_.data()}, found,
+               opt.smooth && !(nearest && opt.matte), opt.smooth && !nearest, vals);
+  if (nearest) return write_nearest(vals, found, opt, opt.smooth ? nullptr : &g.Ci[flat]);
+  const int S = layout_.per_pixel();
+  for (size_t h = 0; h < found; ++h) {
+    const size_t si = claim_index_[h];
+    const float z = vals.z[h];
+    if (z < opt.near_clip || z > opt.far_clip) continue;
+    const RasterTriangle& t = claim_first_[h] ? t1 : *t2;
+    const int a = t.v[0], b = t.v[1], c = t.v[2];
+    const float l0 = vals.l0[h], l1 = vals.l1[h], l2 = vals.l2[h];
+    if (keep == 2 && !trim_keeps(g, opt.trim, a, b, c, l0, l1, l2)) continue;
+    if (!opt.dissolve.whole()) {  // level-of-detail hook
+      const int pixel = static_cast<int>(si / S), width = layout_.region.width();
+      const int px = layout_.region.x0 + pixel % width, py = layout_.region.y0 + pixel / width;
+      if (!opt.dissolve.keeps(px, py, static_cast<int>(si % S), S)) continue;
+    }
+    if (culled(si, z)) continue;  // hidden: its colours are not needed
+    const float* aov = aov_at(g, a, b, c, l0, l1, l2, opt.smooth, flat);
+    if (opt.smooth)
+      write_unculled(si, z, Color(vals.C[0][h], vals.C[1][h], vals.C[2][h]),
+                     Color(vals.O[0][h], vals.O[1][h], vals.O[2][h]), opt.matte, aov);
+    else
+      write_unculled(si, z, g.Ci[flat], g.Oi[flat], opt.matte, aov);
+  }
 }
 
-void SampleBuffer::take_claims(const Grid& g, const RasterTriangle& t1, const RasterTriangle* t2,
-                               const ClaimedRow& row, size_t found, int flat, uint8_t keep,
-                               const InsertOptions& opt) {
-  const size_t S = layout_.per_pixel();
+void SampleBuffer::write_nearest(const ClaimValueArrays& vals, size_t found,
+                                 const InsertOptions& opt, const Color* flat) {
+  // What culled() and write_unculled() do on the depth path with nothing else kept: every
+  // claim within the clipping range is a hit, and the nearest (strictly) is written.
+  float* depth = depth_.data();
+  Color *color = color_.data(), *alpha = alpha_.data();
+  const Color opaque = opt.matte ? Color(0.0f) : Color(1.0f);
+  uint64_t hits = 0;
   for (size_t h = 0; h < found; ++h) {
-    const raster::Claim& c = claims_[h];
-    const RasterTriangle& t = c.first ? t1 : *t2;
-    const size_t si = row.at + c.pixel * S + c.sample;
-    const double e01 = t.E01.canonical(x_[si], y_[si]), e12 = t.E12.canonical(x_[si], y_[si]);
-    sample_hit(g, t, si, row.p0 + int(c.pixel), row.py, row.k0 + int(c.sample), e01, e12, flat,
-               keep, opt);
+    const float z = vals.z[h];
+    if (z < opt.near_clip || z > opt.far_clip) continue;
+    ++hits;
+    const size_t si = claim_index_[h];
+    if (!(z < depth[si])) continue;
+    depth[si] = z;
+    color[si] = opt.matte ? Color(0.0f)
+                : flat    ? *flat
+                          : Color(vals.C[0][h], vals.C[1][h], vals.C[2][h]);
+    alpha[si] = opaque;
   }
+  stats_.sample_hits += hits;
 }
 
 void SampleBuffer::insert_blurred(const Grid& g, const InsertOptions& opt) {

@@ -13,6 +13,7 @@
 #include "common/core/dissolve.h"
 #include "common/geometry/shape.h"
 #include "common/reyes/claim_scan.h"
+#include "common/reyes/claim_values.h"
 #include "common/reyes/grid.h"
 #include "common/scene/options.h"
 #include "common/scene/solids.h"
@@ -159,22 +160,21 @@ class SampleBuffer {
   void sample_batched(const Grid& g, const raster::RasterTriangle& t1,
                       const raster::RasterTriangle* t2, int flat, uint8_t keep,
                       const InsertOptions& opt, const PixelRect& pixels);
-  // A sample that triangle t claims (edge values e01, e12 give its barycentrics): its depth,
-  // clipping, trim and dissolve, and the write.
-  void sample_hit(const Grid& g, const raster::RasterTriangle& t, size_t si, int px, int py, int k,
-                  double e01, double e12, int flat, uint8_t keep, const InsertOptions& opt);
-  // Which row of claims (claims_, from claim_row) take_claims writes: the first pixel p0 of
-  // row py, whose sample k0 is sample index `at`.
-  struct ClaimedRow {
-    size_t at;
-    int p0, py, k0;
-  };
+  // The first `found` claims (claim_index_ as sample indexes, claim_first_) of a micropolygon
+  // whose triangles are t1 and t2: their values (claim_values, tv1 and tv2 made from t1 and
+  // t2), then for each its clipping, trim and dissolve, and the write, in order.
   void take_claims(const Grid& g, const raster::RasterTriangle& t1,
-                   const raster::RasterTriangle* t2, const ClaimedRow& row, size_t found, int flat,
-                   uint8_t keep, const InsertOptions& opt);
+                   const raster::RasterTriangle* t2, const raster::TriangleValues& tv1,
+                   const raster::TriangleValues& tv2, size_t found, int flat, uint8_t keep,
+                   const InsertOptions& opt);
+  // take_claims on the depth path when no AOV, second depth, trim or dissolve asks more: the
+  // claims' values written where they are nearest (`flat`: the colour of every claim, when the
+  // grid is not smooth).
+  void write_nearest(const raster::ClaimValueArrays& vals, size_t found, const InsertOptions& opt,
+                     const Color* flat);
   void write(size_t i, float z, const Color& C, const Color& O, bool matte,
              const float* aov = nullptr);
-  // write() once culled() has said no (sample_hit asks it before interpolating colours).
+  // write() once culled() has said no (take_claims asks it before it needs the colours).
   void write_unculled(size_t i, float z, const Color& C, const Color& O, bool matte,
                       const float* aov);
   void write_fragment(size_t i, float z, const Color& C, const Color& O, bool matte,
@@ -216,9 +216,10 @@ class SampleBuffer {
   std::vector<float> x_, y_;
   std::vector<float> stratum_col_;          // of each sample of a pixel (as a float, for SIMD)
   std::vector<float> claim_c0_, claim_c1_;  // sample_batched's scratch: strata columns
-  std::vector<raster::Claim> claims_;       // and the claims of a row
-  std::vector<float> t_, lu_, lv_;          // only where the bucket needs them
-  std::vector<uint16_t> by_stratum_;        // samples of a pixel in time order
+  std::vector<uint32_t> claim_index_, claim_first_;  // and the claims of a row
+  std::vector<float> claim_values_;                  // and their values (10 arrays)
+  std::vector<float> t_, lu_, lv_;                   // only where the bucket needs them
+  std::vector<uint16_t> by_stratum_;                 // samples of a pixel in time order
   double shutter_open_ = 0, shutter_close_ = 0;
   std::vector<float> depth_;
   std::vector<float> depth2_;  // second nearest surfaces (keep_second_depth), else empty

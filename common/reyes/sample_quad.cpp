@@ -3,9 +3,9 @@
 // is tested against the diagonal once and then against the triangle on its side. A pixel's
 // samples in the strata rows the bound reaches are tested at once in float, in SIMD
 // (claim_scan.h); only the samples a triangle claims go on (their barycentrics from the
-// exact double edges, sample_hit), in the order of their index. Every edge test of the
-// hider goes through here, in the same float arithmetic on the same canonical edges, so two
-// micropolygons sharing an edge still claim each sample on it exactly once.
+// exact double edges, their depths and colours: claim_values.h), in the order of their index. Every
+// edge test of the hider goes through here, in the same float arithmetic on the same canonical
+// edges, so two micropolygons sharing an edge still claim each sample on it exactly once.
 #include <cmath>
 
 #include "common/core/math.h"
@@ -28,6 +28,27 @@ EdgeF edge_f(const Edge& e, double ref) {
 }
 
 BoxF box_f(const RasterTriangle& t) { return {t.x0, t.x1, t.y0, t.y1}; }
+
+// What claim_values needs of triangle t of grid g.
+TriangleValues triangle_values(const Grid& g, const RasterTriangle& t) {
+  TriangleValues v{{t.E01.ax, t.E01.ay, t.E01.dx, t.E01.dy},
+                   {t.E12.ax, t.E12.ay, t.E12.dx, t.E12.dy},
+                   t.inv01,
+                   t.inv12,
+                   {},
+                   {},
+                   {},
+                   false,
+                   false};
+  for (int k = 0; k < 3; ++k) {
+    v.z[k] = g.raster[t.v[k]].z;
+    for (int ch = 0; ch < 3; ++ch) v.C[k][ch] = g.Ci[t.v[k]][ch], v.O[k][ch] = g.Oi[t.v[k]][ch];
+  }
+  const int a = t.v[0], b = t.v[1], c = t.v[2];
+  v.same_C = g.Ci[a] == g.Ci[b] && g.Ci[b] == g.Ci[c];  // raster::blend's rule
+  v.same_O = g.Oi[a] == g.Oi[b] && g.Oi[b] == g.Oi[c];
+  return v;
+}
 
 // One triangle (t2 null) or a micropolygon's two.
 PairTest pair_test(const RasterTriangle& t1, const RasterTriangle* t2) {
@@ -60,6 +81,7 @@ void SampleBuffer::sample_batched(const Grid& g, const RasterTriangle& t1, const
                                   int flat, uint8_t keep, const InsertOptions& opt,
                                   const PixelRect& pixels) {
   const PairTest test = pair_test(t1, t2);
+  const TriangleValues tv1 = triangle_values(g, t1), tv2 = t2 ? triangle_values(g, *t2) : tv1;
   const float bx0 = t2 ? std::min(t1.x0, t2->x0) : t1.x0,
               bx1 = t2 ? std::max(t1.x1, t2->x1) : t1.x1;
   const float by0 = t2 ? std::min(t1.y0, t2->y0) : t1.y0,
@@ -71,6 +93,14 @@ void SampleBuffer::sample_batched(const Grid& g, const RasterTriangle& t1, const
   const int qy1 = floor_clamped(by1, pixels.y0 - 1, pixels.y1);
   const int xs = layout_.xs, ys = layout_.ys, S = layout_.per_pixel();
   if (qx0 > qx1 || qy0 > qy1) return;
+  // Room for two rows' claims (those found so far and the next row's), and the widest
+  // vector's lanes past them (claim_values.h).
+  const size_t row_room = size_t(std::max(kMaxClaims, S)), room = 2 * row_room + 16;
+  if (claim_index_.size() < room) {
+    claim_index_.assign(room, 0);
+    claim_first_.assign(room, 0);
+    claim_values_.assign(10 * room, 0.0f);
+  }
   // Each pixel column's strata columns the bound reaches (the same on every row).
   claim_c0_.resize(qx1 - qx0 + 1);
   claim_c1_.resize(qx1 - qx0 + 1);
@@ -79,6 +109,7 @@ void SampleBuffer::sample_batched(const Grid& g, const RasterTriangle& t1, const
     strata_in(bx0, bx1, px, xs, s0, s1);
     claim_c0_[px - qx0] = static_cast<float>(s0), claim_c1_[px - qx0] = static_cast<float>(s1);
   }
+  size_t found = 0;
   for (int py = qy0; py <= qy1; ++py) {
     int sy0, sy1;
     strata_in(by0, by1, py, ys, sy0, sy1);
@@ -100,11 +131,19 @@ void SampleBuffer::sample_batched(const Grid& g, const RasterTriangle& t1, const
                        size_t(n),
                        x_.size() - at,
                        stratum_col_.size() - k0};
-      claims_.resize(std::max<size_t>(claims_.size(), size_t(pixels) * n));
-      take_claims(g, t1, t2, {at, p0, py, k0}, claim_row(test, run, claims_.data()), flat, keep,
-                  opt);
+      // The claims of the micropolygon's rows go on together (fewer, longer runs for
+      // claim_values), as sample indexes.
+      const size_t got =
+          claim_row(test, run, {claim_index_.data() + found, claim_first_.data() + found});
+      for (size_t h = found; h < found + got; ++h) claim_index_[h] += static_cast<uint32_t>(at);
+      found += got;
+      if (found > row_room) {
+        take_claims(g, t1, t2, tv1, tv2, found, flat, keep, opt);
+        found = 0;
+      }
     }
   }
+  if (found > 0) take_claims(g, t1, t2, tv1, tv2, found, flat, keep, opt);
 }
 
 }  // namespace reyes
