@@ -24,7 +24,7 @@ Want reference(const TriangleValues& t, float x, float y) {
   w.l2 = static_cast<float>(canonical(t.e01) * t.inv01);
   w.l0 = static_cast<float>(canonical(t.e12) * t.inv12);
   w.l1 = 1.0f - w.l0 - w.l2;
-  w.z = w.l0 * t.z[0] + w.l1 * t.z[1] + w.l2 * t.z[2];
+  w.z = w.l0 * t.P[0][2] + w.l1 * t.P[1][2] + w.l2 * t.P[2][2];
   for (int ch = 0; ch < 3; ++ch) {
     w.C[ch] = t.same_C ? t.C[0][ch] : w.l0 * t.C[0][ch] + w.l1 * t.C[1][ch] + w.l2 * t.C[2][ch];
     w.O[ch] = t.same_O ? t.O[0][ch] : w.l0 * t.O[0][ch] + w.l1 * t.O[1][ch] + w.l2 * t.O[2][ch];
@@ -34,19 +34,25 @@ Want reference(const TriangleValues& t, float x, float y) {
 
 bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-TriangleValues random_triangle(std::mt19937& rng) {
-  std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+// A triangle's values and the vertex data they point at.
+struct Triangle {
+  float P[3][3], C[3][3], O[3][3];
   TriangleValues t{};
+};
+
+void random_triangle(std::mt19937& rng, Triangle& tri) {
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+  TriangleValues& t = tri.t;
   for (double* e : {t.e01, t.e12})
     for (int k = 0; k < 4; ++k) e[k] = u(rng);  // float-valued, as raster positions are
   t.inv01 = 1.0 / (u(rng) + 7.0), t.inv12 = 1.0 / (u(rng) - 7.0);
   for (int k = 0; k < 3; ++k) {
-    t.z[k] = 5.0f + u(rng);
-    for (int ch = 0; ch < 3; ++ch) t.C[k][ch] = u(rng), t.O[k][ch] = 0.5f + u(rng) / 8.0f;
+    tri.P[k][0] = u(rng), tri.P[k][1] = u(rng), tri.P[k][2] = 5.0f + u(rng);
+    for (int ch = 0; ch < 3; ++ch) tri.C[k][ch] = u(rng), tri.O[k][ch] = 0.5f + u(rng) / 8.0f;
+    t.P[k] = tri.P[k], t.C[k] = tri.C[k], t.O[k] = tri.O[k];
   }
   t.same_C = std::uniform_int_distribution<int>(0, 3)(rng) == 0;
   t.same_O = std::uniform_int_distribution<int>(0, 1)(rng) == 0;
-  return t;
 }
 
 TEST(ClaimValues, EveryTargetGivesTheScalarHidersBits) {
@@ -56,7 +62,10 @@ TEST(ClaimValues, EveryTargetGivesTheScalarHidersBits) {
   std::uniform_real_distribution<float> pos(-4.0f, 4.0f);
   size_t checked = 0;
   for (int trial = 0; trial < 500; ++trial) {
-    const TriangleValues t1 = random_triangle(rng), t2 = random_triangle(rng);
+    Triangle tri1, tri2;
+    random_triangle(rng, tri1);
+    random_triangle(rng, tri2);
+    const TriangleValues &t1 = tri1.t, &t2 = tri2.t;
     const size_t samples = 64, count = 1 + trial % 40;
     std::vector<float> x(samples), y(samples);
     for (size_t i = 0; i < samples; ++i) x[i] = pos(rng), y[i] = pos(rng);

@@ -39,8 +39,8 @@ HWY_INLINE VD canonical(VD x, VD y, hn::Mask<DD> m, const double* e1, const doub
 // Channel ch of l0 a + l1 b + l2 c (raster::blend) for vertices a b c of the first
 // triangle's values v1 (lanes of mask m) or the second's v2; vertex a's exactly where the
 // triangle's three vertices are equal (same1, same2).
-HWY_INLINE VF blend(hn::Mask<DF> m, VF l0, VF l1, VF l2, const float (&v1)[3][3],
-                    const float (&v2)[3][3], bool same1, bool same2, int ch) {
+HWY_INLINE VF blend(hn::Mask<DF> m, VF l0, VF l1, VF l2, const float* const (&v1)[3],
+                    const float* const (&v2)[3], bool same1, bool same2, int ch) {
   const VF va = pick(m, v1[0][ch], v2[0][ch]), vb = pick(m, v1[1][ch], v2[1][ch]);
   const VF vc = pick(m, v1[2][ch], v2[2][ch]);
   if (same1 && same2) return va;
@@ -73,9 +73,9 @@ void ClaimValues(const TriangleValues& t1, const TriangleValues& t2, const float
     const VF l2 = hn::DemoteTo(df, hn::Mul(e01, pick(md, t1.inv01, t2.inv01)));
     const VF l0 = hn::DemoteTo(df, hn::Mul(e12, pick(md, t1.inv12, t2.inv12)));
     const VF l1 = hn::Sub(hn::Sub(one, l0), l2);
-    const VF z = hn::Add(
-        hn::Add(hn::Mul(l0, pick(mf, t1.z[0], t2.z[0])), hn::Mul(l1, pick(mf, t1.z[1], t2.z[1]))),
-        hn::Mul(l2, pick(mf, t1.z[2], t2.z[2])));
+    const VF z = hn::Add(hn::Add(hn::Mul(l0, pick(mf, t1.P[0][2], t2.P[0][2])),
+                                 hn::Mul(l1, pick(mf, t1.P[1][2], t2.P[1][2]))),
+                         hn::Mul(l2, pick(mf, t1.P[2][2], t2.P[2][2])));
     hn::StoreU(l0, df, out.l0 + h);
     hn::StoreU(l1, df, out.l1 + h);
     hn::StoreU(l2, df, out.l2 + h);

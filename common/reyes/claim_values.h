@@ -14,13 +14,12 @@
 namespace reyes::raster {
 
 // One triangle's constants: its canonical edges E01 and E12 (ax, ay, dx, dy; raster_triangle.h)
-// and the reciprocals of their values at the opposite vertices, its vertices' depths, and
-// their colours and opacities (vertex a, b, c; r, g, b).
+// and the reciprocals of their values at the opposite vertices; where its vertices' raster
+// positions (x, y, z), colours and opacities (r, g, b) are (vertex a, b, c).
 struct TriangleValues {
   double e01[4], e12[4];
   double inv01, inv12;
-  float z[3];
-  float C[3][3], O[3][3];
+  const float *P[3], *C[3], *O[3];
   bool same_C, same_O;  // the three vertices' values are equal: the sample's is a's, exactly
 };
 

@@ -68,8 +68,10 @@ inline void strata_in(float lo, float hi, int p, int n, int& s0, int& s1) {
   const double m = 4.0 * std::numeric_limits<float>::epsilon() * (std::abs(double(p)) + 1.0);
   const double a = std::clamp((double(lo) - p - m) * n, -1.0, double(n));
   const double b = std::clamp((double(hi) - p + m) * n, -1.0, double(n));
-  s0 = std::max(0, static_cast<int>(std::floor(a)));
-  s1 = std::min(n - 1, static_cast<int>(std::floor(b)));
+  // floor() without calling it: a and b lie in [-1, n], where truncation differs from it only
+  // on (-1, 0), which gives s0 = 0 either way and s1 = -1 by the sign test.
+  s0 = std::max(0, static_cast<int>(a));
+  s1 = b < 0.0 ? -1 : std::min(n - 1, static_cast<int>(b));
 }
 
 // A sample of a micropolygon on the edge of a hole (keep 2): kept where the shape keeps

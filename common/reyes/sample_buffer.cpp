@@ -383,9 +383,27 @@ void SampleBuffer::insert(const Grid& g, const InsertOptions& opt) {
     }
 }
 
+namespace {
+
+// What claim_values needs of triangle t of grid g (pointers into the grid).
+TriangleValues triangle_values(const Grid& g, const RasterTriangle& t) {
+  const int a = t.v[0], b = t.v[1], c = t.v[2];
+  return {{t.E01.ax, t.E01.ay, t.E01.dx, t.E01.dy},
+          {t.E12.ax, t.E12.ay, t.E12.dx, t.E12.dy},
+          t.inv01,
+          t.inv12,
+          {&g.raster[a].x, &g.raster[b].x, &g.raster[c].x},
+          {&g.Ci[a].r, &g.Ci[b].r, &g.Ci[c].r},
+          {&g.Oi[a].r, &g.Oi[b].r, &g.Oi[c].r},
+          g.Ci[a] == g.Ci[b] && g.Ci[b] == g.Ci[c],  // raster::blend's rule
+          g.Oi[a] == g.Oi[b] && g.Oi[b] == g.Oi[c]};
+}
+
+}  // namespace
+
 void SampleBuffer::take_claims(const Grid& g, const RasterTriangle& t1, const RasterTriangle* t2,
-                               const TriangleValues& tv1, const TriangleValues& tv2, size_t found,
-                               int flat, uint8_t keep, const InsertOptions& opt) {
+                               size_t found, int flat, uint8_t keep, const InsertOptions& opt) {
+  const TriangleValues tv1 = triangle_values(g, t1), tv2 = t2 ? triangle_values(g, *t2) : tv1;
   const size_t stride = claim_index_.size();
   float* v = claim_values_.data();
   const ClaimValueArrays vals{v,

@@ -161,11 +161,10 @@ class SampleBuffer {
                       const raster::RasterTriangle* t2, int flat, uint8_t keep,
                       const InsertOptions& opt, const PixelRect& pixels);
   // The first `found` claims (claim_index_ as sample indexes, claim_first_) of a micropolygon
-  // whose triangles are t1 and t2: their values (claim_values, tv1 and tv2 made from t1 and
-  // t2), then for each its clipping, trim and dissolve, and the write, in order.
+  // whose triangles are t1 and t2: their values (claim_values), then for each its clipping,
+  // trim and dissolve, and the write, in order.
   void take_claims(const Grid& g, const raster::RasterTriangle& t1,
-                   const raster::RasterTriangle* t2, const raster::TriangleValues& tv1,
-                   const raster::TriangleValues& tv2, size_t found, int flat, uint8_t keep,
+                   const raster::RasterTriangle* t2, size_t found, int flat, uint8_t keep,
                    const InsertOptions& opt);
   // take_claims on the depth path when no AOV, second depth, trim or dissolve asks more: the
   // claims' values written where they are nearest (`flat`: the colour of every claim, when the

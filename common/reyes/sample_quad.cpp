@@ -29,27 +29,6 @@ EdgeF edge_f(const Edge& e, double ref) {
 
 BoxF box_f(const RasterTriangle& t) { return {t.x0, t.x1, t.y0, t.y1}; }
 
-// What claim_values needs of triangle t of grid g.
-TriangleValues triangle_values(const Grid& g, const RasterTriangle& t) {
-  TriangleValues v{{t.E01.ax, t.E01.ay, t.E01.dx, t.E01.dy},
-                   {t.E12.ax, t.E12.ay, t.E12.dx, t.E12.dy},
-                   t.inv01,
-                   t.inv12,
-                   {},
-                   {},
-                   {},
-                   false,
-                   false};
-  for (int k = 0; k < 3; ++k) {
-    v.z[k] = g.raster[t.v[k]].z;
-    for (int ch = 0; ch < 3; ++ch) v.C[k][ch] = g.Ci[t.v[k]][ch], v.O[k][ch] = g.Oi[t.v[k]][ch];
-  }
-  const int a = t.v[0], b = t.v[1], c = t.v[2];
-  v.same_C = g.Ci[a] == g.Ci[b] && g.Ci[b] == g.Ci[c];  // raster::blend's rule
-  v.same_O = g.Oi[a] == g.Oi[b] && g.Oi[b] == g.Oi[c];
-  return v;
-}
-
 // One triangle (t2 null) or a micropolygon's two.
 PairTest pair_test(const RasterTriangle& t1, const RasterTriangle* t2) {
   const EdgeF a1 = edge_f(t1.E01, t1.r01), b1 = edge_f(t1.E12, t1.r12);
@@ -81,7 +60,6 @@ void SampleBuffer::sample_batched(const Grid& g, const RasterTriangle& t1, const
                                   int flat, uint8_t keep, const InsertOptions& opt,
                                   const PixelRect& pixels) {
   const PairTest test = pair_test(t1, t2);
-  const TriangleValues tv1 = triangle_values(g, t1), tv2 = t2 ? triangle_values(g, *t2) : tv1;
   const float bx0 = t2 ? std::min(t1.x0, t2->x0) : t1.x0,
               bx1 = t2 ? std::max(t1.x1, t2->x1) : t1.x1;
   const float by0 = t2 ? std::min(t1.y0, t2->y0) : t1.y0,
@@ -138,12 +116,12 @@ void SampleBuffer::sample_batched(const Grid& g, const RasterTriangle& t1, const
       for (size_t h = found; h < found + got; ++h) claim_index_[h] += static_cast<uint32_t>(at);
       found += got;
       if (found > row_room) {
-        take_claims(g, t1, t2, tv1, tv2, found, flat, keep, opt);
+        take_claims(g, t1, t2, found, flat, keep, opt);
         found = 0;
       }
     }
   }
-  if (found > 0) take_claims(g, t1, t2, tv1, tv2, found, flat, keep, opt);
+  if (found > 0) take_claims(g, t1, t2, found, flat, keep, opt);
 }
 
 }  // namespace reyes
