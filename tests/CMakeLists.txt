@@ -42,6 +42,7 @@ set(REYES_UNIT_TESTS
   claim_values_test
   gaussian_weights_test
   resolve_test
+  sample_jitter_test
 )
 include(GoogleTest)
 # deep_test reads deep images back with OpenEXR itself.
@@ -53,7 +54,8 @@ foreach(t ${REYES_UNIT_TESTS})
 endforeach()
 target_link_libraries(deep_test PRIVATE PkgConfig::OPENEXR)
 # The scalar reference of the hider's SIMD values, in the same arithmetic (no fused multiply-adds).
-set_source_files_properties(claim_values_test.cpp gaussian_weights_test.cpp resolve_test.cpp PROPERTIES
+set_source_files_properties(claim_values_test.cpp gaussian_weights_test.cpp resolve_test.cpp
+  sample_jitter_test.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
 
 add_executable(make_tasks_test make_tasks_test.cpp)

@@ -8,6 +8,7 @@
 #include "common/core/math.h"
 #include "common/core/sample_hash.h"
 #include "common/reyes/raster_triangle.h"
+#include "common/reyes/sample_jitter.h"
 #include "common/reyes/solid_filter.h"
 
 namespace reyes {
@@ -19,16 +20,13 @@ void sample_positions(const SampleLayout& L, bool jitter, uint32_t seed, std::ve
   x.resize(L.count());
   y.resize(L.count());
   const int S = L.per_pixel();
+  std::vector<float> col(S + 16, 0.0f), row(S + 16, 0.0f);  // read a vector at a time
+  for (int k = 0; k < S; ++k) col[k] = float(k % L.xs), row[k] = float(k / L.xs);
   for (int py = L.region.y0; py < L.region.y1; ++py)
     for (int px = L.region.x0; px < L.region.x1; ++px) {
-      size_t base = L.pixel_base(px, py);
-      for (int k = 0; k < S; ++k) {
-        int sx = k % L.xs, sy = k / L.xs;
-        float jx = jitter ? to_unit_float(sample_hash(seed, px, py, k, 0)) : 0.5f;
-        float jy = jitter ? to_unit_float(sample_hash(seed, px, py, k, 1)) : 0.5f;
-        x[base + k] = px + (sx + jx) / L.xs;
-        y[base + k] = py + (sy + jy) / L.ys;
-      }
+      const size_t base = L.pixel_base(px, py);
+      pixel_sample_positions(seed, px, py, L.xs, L.ys, S, jitter, col.data(), row.data(), &x[base],
+                             &y[base]);
     }
 }
 
