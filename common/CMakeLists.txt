@@ -124,7 +124,6 @@ add_library(reyes_core STATIC
   reyes/claim_scan.cpp
   reyes/claim_values.cpp
   reyes/gaussian_weights.cpp
-  reyes/filter_row.cpp
   reyes/sample_jitter.cpp
   reyes/solid_filter.cpp
   reyes/pixel_filter.cpp
@@ -153,7 +152,7 @@ target_include_directories(reyes_core PUBLIC ${PROJECT_SOURCE_DIR})
 # The hider's edge tests must give bit-identical values for the two triangles sharing an
 # edge: no contraction into fused multiply-adds there, whatever the target.
 set_source_files_properties(reyes/sample_quad.cpp reyes/claim_scan.cpp reyes/claim_values.cpp
-  reyes/gaussian_weights.cpp reyes/filter_row.cpp reyes/sample_jitter.cpp PROPERTIES
+  reyes/gaussian_weights.cpp reyes/sample_jitter.cpp PROPERTIES
   COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(reyes_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(reyes_core PUBLIC glm::glm spdlog::spdlog TBB::tbb PkgConfig::OIIO ZLIB::ZLIB OpenSSL::Crypto)

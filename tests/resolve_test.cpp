@@ -2,8 +2,9 @@
 // every output pixel is the weighted mean of the samples of its neighbourhood, each weight
 // the product of the separable 1-D weights at the sample's offset from the pixel centre,
 // summed in the order of the neighbours' rows, columns and samples (products in float, sums in
-// double). Bit for bit, on every SIMD target the binary carries (filter_row.h), for filters of
-// one and two pixels' reach and for sample counts past the 64 the reach masks hold.
+// double). Bit for bit (its strata masks skip only samples that weigh nothing), on every SIMD
+// target the binary carries (the gaussian's weights are vectorized: gaussian_weights.h), for
+// filters of one and two pixels' reach and for sample counts past the 64 the masks hold.
 #include "common/reyes/resolve.h"
 
 #include <gtest/gtest.h>

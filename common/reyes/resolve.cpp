@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 
-#include "common/reyes/filter_row.h"
 #include "common/reyes/pixel_filter.h"
 
 namespace reyes {
@@ -167,23 +166,8 @@ Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterS
   const bool tiny = hx < 0.5f / L.xs && hy < 0.5f / L.ys;  // narrower than a stratum
   const SampleWeights W = tiny ? SampleWeights{} : sample_weights(sb, filter);
   const std::vector<double> alpha = tiny ? std::vector<double>{} : alpha_means(sb);
-  // With reach masks and no AOVs: a row's sums several pixels at a time (filter_row.h),
-  // the same bits as filter_sums'.
-  const bool rows = !tiny && F == 0 && !W.reach.empty();
-  const FilterRowInput row_input{W.wx.data(),
-                                 W.wy.data(),
-                                 W.reach.data(),
-                                 W.apron,
-                                 W.taps,
-                                 W.count,
-                                 rows ? &sb.color(0).r : nullptr,
-                                 alpha.data(),
-                                 L};
-  std::vector<double> row_sums(rows ? size_t(bucket.width()) * 5 : 0);
   size_t out = 0;
-  for (int y = bucket.y0; y < bucket.y1; ++y) {
-    const int summed =
-        rows ? filter_row_sums(row_input, bucket.x0, y, bucket.width(), row_sums.data()) : 0;
+  for (int y = bucket.y0; y < bucket.y1; ++y)
     for (int x = bucket.x0; x < bucket.x1; ++x, ++out) {
       const float cx = x + 0.5f, cy = y + 0.5f;
       double sum[5] = {0, 0, 0, 0, 0};
@@ -191,10 +175,7 @@ Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterS
       // Depth: from the samples inside the pixel itself.
       const size_t own = L.pixel_base(x, y);
       const float depth = pixel_depth(sb, own, S, depth_filter);
-      if (x - bucket.x0 < summed)
-        std::copy_n(&row_sums[size_t(x - bucket.x0) * 5], 5, sum);
-      else if (!tiny)
-        filter_sums(sb, W, alpha, x, y, sum, aov_sum);
+      if (!tiny) filter_sums(sb, W, alpha, x, y, sum, aov_sum);
       double wsum = sum[4], r = sum[0], g = sum[1], b = sum[2], a = sum[3];
       if (tiny || std::abs(wsum) < 1e-12) {
         // A filter narrower than the sample spacing: the nearest sample to the centre.
@@ -218,7 +199,6 @@ Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterS
       tile.z[out] = depth;
       for (int f = 0; f < F; ++f) tile.aov[out * F + f] = static_cast<float>(aov_sum[f] * inv);
     }
-  }
   return tile;
 }
 
