@@ -143,74 +143,75 @@ void write_image_file(const FrameImage& image, const DisplaySpec& d, const Optio
   add_provenance(spec);
 
   const uint32_t seed = mix32(0xd17u + static_cast<uint32_t>(opt.frame_number));
-  // Each value goes straight into the buffer of the file's own type (no wider copy of the
-  // frame beside it).
-  std::vector<float> fdata;
-  std::vector<uint16_t> wide;
-  std::vector<uint8_t> bytes;
-  const size_t count = size_t(W) * H * C;
-  if (as_float)
-    fdata.resize(count);
-  else if (spec.type == ImageFileSpec::Type::UInt16)
-    wide.resize(count);
-  else
-    bytes.resize(count);
-  auto store_int = [&](size_t o, float v) {  // as a 16-bit value first, as it always was
-    const auto u = static_cast<uint16_t>(v);
-    if (wide.empty())
-      bytes[o] = static_cast<uint8_t>(u);
-    else
-      wide[o] = u;
-  };
   const float inv_gamma = 1.0f / opt.gamma;
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) {
-      size_t p = size_t(y) * W + x;
-      for (int c = 0; c < C; ++c) {
-        float v;
-        if (chans[c] >= 5) {
-          v = image.aov()[p * image.aov_floats() + (chans[c] - 5)];
-        } else if (chans[c] == 4) {
-          v = image.z()[p];
-          if (!std::isfinite(v)) v = std::numeric_limits<float>::max();
-        } else {
-          v = image.rgba()[p * 4 + chans[c]];
-          if (chans[c] < 3) {
-            v *= opt.gain;
-            if (opt.gamma != 1.0f && v > 0.0f) v = std::pow(v, inv_gamma);
+  // Rows [y0, y1) as the file stores them, into dst: each value straight into the file's own
+  // type (integers as a 16-bit value first, as they always were).
+  auto encode_rows = [&](int y0, int y1, void* dst) {
+    auto* f = static_cast<float*>(dst);
+    auto* wide = static_cast<uint16_t*>(dst);
+    auto* bytes = static_cast<uint8_t*>(dst);
+    auto store_int = [&](size_t o, float v) {
+      const auto u = static_cast<uint16_t>(v);
+      if (spec.type == ImageFileSpec::Type::UInt16)
+        wide[o] = u;
+      else
+        bytes[o] = static_cast<uint8_t>(u);
+    };
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < W; ++x) {
+        const size_t p = size_t(y) * W + x;
+        for (int c = 0; c < C; ++c) {
+          float v;
+          if (chans[c] >= 5) {
+            v = image.aov()[p * image.aov_floats() + (chans[c] - 5)];
+          } else if (chans[c] == 4) {
+            v = image.z()[p];
+            if (!std::isfinite(v)) v = std::numeric_limits<float>::max();
+          } else {
+            v = image.rgba()[p * 4 + chans[c]];
+            if (chans[c] < 3) {
+              v *= opt.gain;
+              if (opt.gamma != 1.0f && v > 0.0f) v = std::pow(v, inv_gamma);
+            }
           }
+          const size_t o = (size_t(y - y0) * W + x) * C + c;
+          if (as_float) {
+            f[o] = v;
+            continue;
+          }
+          if (chans[c] == 4) {
+            store_int(o, std::clamp(v, q.min, q.max));
+            continue;
+          }
+          float dither = 0.0f;
+          if (q.dither != 0.0f) {
+            float u =
+                to_unit_float(sample_hash(seed, R.x0 + x, R.y0 + y, static_cast<uint32_t>(c), 7));
+            dither = q.dither * (2.0f * u - 1.0f);
+          }
+          float qv = std::round(q.zero + (q.one - q.zero) * v + dither);
+          store_int(o, std::clamp(qv, q.min, q.max));
         }
-        size_t o = p * C + c;
-        if (as_float) {
-          fdata[o] = v;
-          continue;
-        }
-        if (chans[c] == 4) {
-          store_int(o, std::clamp(v, q.min, q.max));
-          continue;
-        }
-        float dither = 0.0f;
-        if (q.dither != 0.0f) {
-          float u =
-              to_unit_float(sample_hash(seed, R.x0 + x, R.y0 + y, static_cast<uint32_t>(c), 7));
-          dither = q.dither * (2.0f * u - 1.0f);
-        }
-        float qv = std::round(q.zero + (q.one - q.zero) * v + dither);
-        store_int(o, std::clamp(qv, q.min, q.max));
       }
-    }
-  const void* pixels = as_float       ? static_cast<const void*>(fdata.data())
-                       : wide.empty() ? static_cast<const void*>(bytes.data())
-                                      : static_cast<const void*>(wide.data());
+  };
   // Plain TIFFs and flat EXRs without OpenImageIO (tiff_writer.h, exr_writer.h): a frame that
-  // reads no map never loads it.
+  // reads no map never loads it. A plain TIFF is encoded strip by strip as it is deflated, so
+  // no whole copy of the frame is made; the others take the whole image at once.
   std::string err;
-  if (format == "tiff" && native_tiff_supports(spec))
-    err = write_tiff(path, spec, pixels);
-  else if (format == "openexr" && native_exr_supports(spec))
-    err = write_exr(path, spec, fdata.data());
-  else
-    err = oiio().write_image(path, format, spec, pixels);
+  if (format == "tiff" && native_tiff_supports(spec)) {
+    err = write_tiff(path, spec, encode_rows);
+  } else {
+    const size_t bytes = size_t(W) * H * C *
+                         (as_float                                   ? 4
+                          : spec.type == ImageFileSpec::Type::UInt16 ? 2
+                                                                     : 1);
+    std::vector<float> pixels((bytes + 3) / 4);
+    encode_rows(0, H, pixels.data());
+    if (format == "openexr" && native_exr_supports(spec))
+      err = write_exr(path, spec, pixels.data());
+    else
+      err = oiio().write_image(path, format, spec, pixels.data());
+  }
   if (!err.empty()) throw std::runtime_error(path + ": " + err);
 }
 

@@ -72,26 +72,30 @@ void set_fields(TIFF* t, const ImageFileSpec& spec) {
     TIFFSetField(t, TIFFTAG_DATETIME, s->c_str());
 }
 
-// Each strip's bytes, deflated (zlib, as TIFF's deflate compression stores them) in parallel.
-std::vector<std::vector<unsigned char>> strips(const ImageFileSpec& spec, const void* pixels,
+// Each strip's bytes, made by `rows` and deflated (zlib, as TIFF's deflate compression stores
+// them) in parallel.
+std::vector<std::vector<unsigned char>> strips(const ImageFileSpec& spec, const TiffRows& rows,
                                                bool deflate, std::string* err) {
   const size_t row = size_t(spec.width) * spec.channel_names.size() * bytes_per_value(spec);
   const int n = (spec.height + kRowsPerStrip - 1) / kRowsPerStrip;
   std::vector<std::vector<unsigned char>> out(n);
   std::vector<int> failed(n, 0);
   tbb::parallel_for(0, n, [&](int s) {
-    const int rows = std::min(kRowsPerStrip, spec.height - s * kRowsPerStrip);
-    const auto* src = static_cast<const unsigned char*>(pixels) + size_t(s) * kRowsPerStrip * row;
-    const size_t len = row * rows;
+    const int y0 = s * kRowsPerStrip, y1 = std::min(spec.height, y0 + kRowsPerStrip);
+    const size_t len = row * (y1 - y0);
     if (!deflate) {
-      out[s].assign(src, src + len);
+      out[s].resize(len);
+      rows(y0, y1, out[s].data());
       return;
     }
+    std::vector<unsigned char> raw(len);
+    rows(y0, y1, raw.data());
     uLongf size = compressBound(static_cast<uLong>(len));
     out[s].resize(size);
-    failed[s] = compress2(out[s].data(), &size, src, static_cast<uLong>(len),
+    failed[s] = compress2(out[s].data(), &size, raw.data(), static_cast<uLong>(len),
                           Z_DEFAULT_COMPRESSION) != Z_OK;
     out[s].resize(size);
+    out[s].shrink_to_fit();
   });
   for (int f : failed)
     if (f) *err = "cannot deflate the image";
@@ -110,12 +114,20 @@ bool native_tiff_supports(const ImageFileSpec& spec) {
 }
 
 std::string write_tiff(const std::string& path, const ImageFileSpec& spec, const void* pixels) {
+  const size_t row = size_t(spec.width) * spec.channel_names.size() * bytes_per_value(spec);
+  return write_tiff(path, spec, [&](int y0, int y1, void* dst) {
+    std::memcpy(dst, static_cast<const unsigned char*>(pixels) + size_t(y0) * row,
+                size_t(y1 - y0) * row);
+  });
+}
+
+std::string write_tiff(const std::string& path, const ImageFileSpec& spec, const TiffRows& rows) {
   std::string message;
   std::unique_ptr<TIFFOpenOptions, OptionsFree> opts(TIFFOpenOptionsAlloc());
   TIFFOpenOptionsSetErrorHandlerExtR(opts.get(), keep_message, &message);
   TIFFOpenOptionsSetWarningHandlerExtR(opts.get(), keep_message, &message);
   std::string err;
-  const auto data = strips(spec, pixels, deflated(spec), &err);
+  const auto data = strips(spec, rows, deflated(spec), &err);
   if (!err.empty()) return err;
   size_t total = 0;
   for (const auto& d : data) total += d.size();

@@ -5,6 +5,7 @@
 // no map and writes such a display never loads it. Strips are deflated in parallel (zlib) and
 // written as they are. Anything else (depth images and shadow maps with their cameras, other
 // compressions, more channels) goes through OpenImageIO as before.
+#include <functional>
 #include <string>
 
 namespace reyes {
@@ -16,5 +17,9 @@ bool native_tiff_supports(const ImageFileSpec& spec);
 
 // `pixels`: width * height * channels values of spec.type, row by row. "" or the reason.
 std::string write_tiff(const std::string& path, const ImageFileSpec& spec, const void* pixels);
+// The same, the pixels asked for a strip at a time: rows(y0, y1, dst) puts rows [y0, y1)
+// into dst (called from several threads at once, for different strips).
+using TiffRows = std::function<void(int y0, int y1, void* dst)>;
+std::string write_tiff(const std::string& path, const ImageFileSpec& spec, const TiffRows& rows);
 
 }  // namespace reyes
