@@ -197,7 +197,9 @@ size_t SampleBuffer::memory_bytes() const {
   return x_.capacity() * 2 * sizeof(float) + depth_.capacity() * sizeof(float) +
          (aov_.capacity() + frag_aov_.capacity()) * sizeof(float) +
          (color_.capacity() + alpha_.capacity()) * sizeof(Color) + head_.capacity() * 4 +
-         count_.capacity() * 2 + pool_.capacity() * sizeof(Fragment);
+         count_.capacity() * 2 + pool_.capacity() * sizeof(Fragment) +
+         (claim_index_.capacity() + claim_first_.capacity()) * sizeof(uint32_t) +
+         claim_values_.capacity() * sizeof(float);
 }
 
 void SampleBuffer::use_fragments() {
