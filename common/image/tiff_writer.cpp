@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "common/core/tsan.h"
 #include "common/image/oiio_module.h"
 
 namespace reyes {
@@ -80,12 +81,16 @@ std::vector<std::vector<unsigned char>> strips(const ImageFileSpec& spec, const 
   const int n = (spec.height + kRowsPerStrip - 1) / kRowsPerStrip;
   std::vector<std::vector<unsigned char>> out(n);
   std::vector<int> failed(n, 0);
+  // TBB's hand-offs, told to ThreadSanitizer (tsan.h): the frame `rows` reads, the strips back.
+  tsan_release(&out);
   tbb::parallel_for(0, n, [&](int s) {
+    tsan_acquire(&out);
     const int y0 = s * kRowsPerStrip, y1 = std::min(spec.height, y0 + kRowsPerStrip);
     const size_t len = row * (y1 - y0);
     if (!deflate) {
       out[s].resize(len);
       rows(y0, y1, out[s].data());
+      tsan_release(&out);
       return;
     }
     std::vector<unsigned char> raw(len);
@@ -96,7 +101,9 @@ std::vector<std::vector<unsigned char>> strips(const ImageFileSpec& spec, const 
                           Z_DEFAULT_COMPRESSION) != Z_OK;
     out[s].resize(size);
     out[s].shrink_to_fit();
+    tsan_release(&out);
   });
+  tsan_acquire(&out);
   for (int f : failed)
     if (f) *err = "cannot deflate the image";
   return out;
