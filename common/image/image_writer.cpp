@@ -150,9 +150,10 @@ void write_image_file(const FrameImage& image, const DisplaySpec& d, const Optio
     auto* f = static_cast<float*>(dst);
     auto* wide = static_cast<uint16_t*>(dst);
     auto* bytes = static_cast<uint8_t*>(dst);
+    const bool sixteen = spec.type == ImageFileSpec::Type::UInt16;
     auto store_int = [&](size_t o, float v) {
       const auto u = static_cast<uint16_t>(v);
-      if (spec.type == ImageFileSpec::Type::UInt16)
+      if (sixteen)
         wide[o] = u;
       else
         bytes[o] = static_cast<uint8_t>(u);

@@ -120,14 +120,6 @@ bool native_tiff_supports(const ImageFileSpec& spec) {
          (!c || *c == "none" || deflated(spec));
 }
 
-std::string write_tiff(const std::string& path, const ImageFileSpec& spec, const void* pixels) {
-  const size_t row = size_t(spec.width) * spec.channel_names.size() * bytes_per_value(spec);
-  return write_tiff(path, spec, [&](int y0, int y1, void* dst) {
-    std::memcpy(dst, static_cast<const unsigned char*>(pixels) + size_t(y0) * row,
-                size_t(y1 - y0) * row);
-  });
-}
-
 std::string write_tiff(const std::string& path, const ImageFileSpec& spec, const TiffRows& rows) {
   std::string message;
   std::unique_ptr<TIFFOpenOptions, OptionsFree> opts(TIFFOpenOptionsAlloc());

@@ -15,10 +15,9 @@ struct ImageFileSpec;  // oiio_module.h
 // Whether write_tiff can write `spec` as OpenImageIO would mean it.
 bool native_tiff_supports(const ImageFileSpec& spec);
 
-// `pixels`: width * height * channels values of spec.type, row by row. "" or the reason.
-std::string write_tiff(const std::string& path, const ImageFileSpec& spec, const void* pixels);
-// The same, the pixels asked for a strip at a time: rows(y0, y1, dst) puts rows [y0, y1)
-// into dst (called from several threads at once, for different strips).
+// The pixels are asked for a strip at a time: rows(y0, y1, dst) puts rows [y0, y1) (width *
+// channels values of spec.type each) into dst, called from several threads at once for
+// different strips. "" or the reason.
 using TiffRows = std::function<void(int y0, int y1, void* dst)>;
 std::string write_tiff(const std::string& path, const ImageFileSpec& spec, const TiffRows& rows);
 
