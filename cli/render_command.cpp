@@ -117,6 +117,15 @@ int run_render_command(const RenderCommandOptions& opt) {
     std::string label = "frame " + std::to_string(scene->options.frame_number);
     ProgressBar bar(stderr, label, opt.progress && stream_is_terminal(stderr));
     settings.progress = [&bar](int done, int total) { bar.update(done, total); };
+    // The frame keeps only what its displays write, each named by the file it is written to
+    // (-o names the image, not a pass that a later Make* request reads).
+    const std::vector<DisplaySpec> displays =
+        displays_or_default(scene->options, std::filesystem::path(opt.scene).stem().string());
+    settings.displays = displays;
+    for (size_t i = 0; i < displays.size(); ++i)
+      settings.displays[i].name =
+          output_path(displays[i].name, passes.count(index) ? "" : opt.output, i == 0,
+                      scene->options.frame_number, images);
     FrameResult fr;
     try {
       if (!opt.overrides.empty()) {
@@ -132,25 +141,14 @@ int run_render_command(const RenderCommandOptions& opt) {
       return 1;
     }
     bar.finish();
-    std::vector<DisplaySpec> displays = scene->options.displays;
-    if (displays.empty()) {
-      DisplaySpec d;
-      d.name = std::filesystem::path(opt.scene).stem().string() + ".tif";
-      d.type = "file";
-      d.mode = "rgba";
-      displays.push_back(d);
-    }
     for (size_t i = 0; i < displays.size(); ++i) {
-      // -o names the image, not a pass that a later Make* request reads.
-      std::string path = output_path(displays[i].name, passes.count(index) ? "" : opt.output,
-                                     i == 0, scene->options.frame_number, images);
       try {
-        write_display(fr.image, displays[i], scene->options, path);
+        write_display(fr.image, i, displays[i], scene->options, settings.displays[i].name);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return 1;
       }
-      written[{index, displays[i].name}] = path;
+      written[{index, displays[i].name}] = settings.displays[i].name;
     }
     if (!run_pass_makes(built, index + 1, written, textures)) return 1;
     if (opt.stats) print_frame_stats(label, fr, textures);

@@ -136,7 +136,8 @@ add_library(reyes_core STATIC
   reyes/frame_caches.cpp
   reyes/bucket_renderer.cpp
   reyes/frame_renderer.cpp
-  image/tile.cpp
+  image/frame_image.cpp
+  image/display_encoder.cpp
   image/image_writer.cpp
   image/tiff_writer.cpp
   image/exr_writer.cpp

@@ -15,15 +15,7 @@ std::filesystem::path output_dir(const std::filesystem::path& data_dir, const st
 }
 
 static std::vector<DisplaySpec> displays_of(const FrameSpec& f, const std::string& stem) {
-  std::vector<DisplaySpec> d = f.options.displays;
-  if (d.empty()) {
-    DisplaySpec def;
-    def.name = stem + ".tif";
-    def.type = "file";
-    def.mode = "rgba";
-    d.push_back(def);
-  }
-  return d;
+  return displays_or_default(f.options, stem);
 }
 
 std::vector<std::string> display_paths(const FrameSpec& f, const std::string& stem) {
@@ -58,8 +50,10 @@ std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& 
 }
 
 FrameImage frame_image_for(const FrameSpec& f) {
-  return FrameImage(f.image, display_aov_floats(f.options.displays), wants_deep(f.options.displays),
-                    wants_depth(f.options.displays));
+  // The output names keep each display's extension (output_names), so a display's name picks
+  // the format its file is written in; the default display's is ".tif" whatever the stem.
+  return FrameImage::for_displays(f.image, display_aov_floats(f.options.displays),
+                                  displays_of(f, "frame"), f.options);
 }
 
 // Every tile of the frame, read back from the store.
@@ -94,8 +88,7 @@ std::vector<std::string> write_frame(const std::filesystem::path& data_dir, cons
   for (size_t i = 0; i < displays.size(); ++i) {
     std::filesystem::path tmp = dir / (".partial-" + names[i]);
     // Write through OpenImageIO to a temporary name, then rename: readers never see half a file.
-    DisplaySpec d = displays[i];
-    write_display(*image, d, fr.spec.options, tmp.string());
+    write_display(*image, i, displays[i], fr.spec.options, tmp.string());
     std::filesystem::rename(tmp, dir / names[i]);
   }
   return names;

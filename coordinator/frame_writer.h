@@ -15,7 +15,7 @@ namespace reyes {
 std::vector<std::vector<std::string>> output_names(const std::vector<FrameRec>& frames,
                                                    const std::string& scene_stem);
 
-// An empty image of the frame, as its tiles are placed into.
+// An empty image of the frame, as its tiles are placed into: only what its displays write.
 FrameImage frame_image_for(const FrameSpec& frame);
 
 // Returns the names written; throws std::runtime_error when a tile is missing or corrupt

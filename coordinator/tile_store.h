@@ -17,7 +17,7 @@
 #include <string>
 #include <utility>
 
-#include "common/image/tile.h"
+#include "common/image/frame_image.h"
 
 namespace reyes {
 

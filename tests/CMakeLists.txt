@@ -43,6 +43,7 @@ set(REYES_UNIT_TESTS
   gaussian_weights_test
   resolve_test
   sample_jitter_test
+  display_encoder_test
 )
 include(GoogleTest)
 # deep_test reads deep images back with OpenEXR itself.

@@ -142,7 +142,7 @@ TEST(Aov, FilesQuantizeByTheirDisplayOrByQuantizeOfTheVariable) {
   const Options& o = sc.frame_options();
   for (const DisplaySpec& d : o.displays) {
     if (!d.is_aov()) continue;
-    write_display(fr->image, d, o, (sc.dir() / d.name).string());
+    write_display(fr->image, &d - o.displays.data(), d, o, (sc.dir() / d.name).string());
   }
   // [zero one min max] = [128 255 0 255]: 128 + 0.5 * 127 = 191.5, rounded up.
   EXPECT_EQ(file_pixel((sc.dir() / "m.tif").string(), 5, 5, 0), 192);
@@ -173,7 +173,7 @@ TEST(Aov, SeveralVariablesInOneMultiChannelExr) {
   EXPECT_EQ(d.mode, "rgba");
   ASSERT_EQ(d.aov.size(), 2u);
   const std::string path = (sc.dir() / "multi.exr").string();
-  write_display(fr->image, d, o, path);
+  write_display(fr->image, 1, d, o, path);
   auto in = OIIO::ImageInput::open(path);
   ASSERT_TRUE(in);
   const OIIO::ImageSpec& spec = in->spec();

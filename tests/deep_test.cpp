@@ -261,8 +261,8 @@ void render_and_write(test::ShaderScene& sc, std::optional<int> bucket = {}) {
   ASSERT_TRUE(fr);
   const Options& o = sc.frame_options();
   ASSERT_EQ(o.displays.size(), 2u);
-  for (const DisplaySpec& d : o.displays)
-    write_display(fr->image, d, o, (sc.dir() / d.name).string());
+  for (size_t i = 0; i < o.displays.size(); ++i)
+    write_display(fr->image, i, o.displays[i], o, (sc.dir() / o.displays[i].name).string());
 }
 
 TEST(DeepImage, FlattenedDeepExrIsTheFlatImageAndItsDepthsAreTheGeometrys) {

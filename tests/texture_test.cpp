@@ -82,8 +82,10 @@ class TextureScene {
     Image last;
     for (size_t f = 0; f < r.frames.size(); ++f) {
       FrameResult fr = render_frame(*r.frames[f], s);
-      for (const DisplaySpec& d : r.frames[f]->options.displays)
-        write_display(fr.image, d, r.frames[f]->options, (dir_ / d.name).string());
+      const auto& displays = r.frames[f]->options.displays;
+      for (size_t i = 0; i < displays.size(); ++i)
+        write_display(fr.image, i, displays[i], r.frames[f]->options,
+                      (dir_ / displays[i].name).string());
       for (const PassMake& m : r.pass_makes)
         if (m.after_frames == static_cast<int>(f) + 1) {
           std::vector<std::string> in;

@@ -1,20 +1,27 @@
 #pragma once
-// Writes a frame's Display (plain TIFFs with libtiff, tiff_writer.h; the rest through
-// OpenImageIO): picks the channels for the display mode,
-// applies exposure, quantization and dither, and chooses the format from the display type
-// or the file extension.
+// Writes a frame's Display (plain TIFFs with libtiff, tiff_writer.h; flat EXRs with OpenEXR,
+// exr_writer.h; the rest through OpenImageIO), its pixels encoded for the file by
+// display_encoder.h (channels, exposure, quantization, dither; the format from the display type
+// or the file extension).
 #include <string>
+#include <vector>
 
-#include "common/image/tile.h"
+#include "common/image/frame_image.h"
 #include "common/scene/options.h"
 
 namespace reyes {
 
 struct ImageFileSpec;  // oiio_module.h
 
-// Throws std::runtime_error naming the file on failure.
-void write_display(const FrameImage& image, const DisplaySpec& display, const Options& options,
-                   const std::string& path);
+// Display `index` of the frame's displays, as the file `path`: from the frame's encoding of
+// it (FrameImage::for_displays) or from its float pixels. Throws std::runtime_error naming the
+// file on failure.
+void write_display(const FrameImage& image, size_t index, const DisplaySpec& display,
+                   const Options& options, const std::string& path);
+
+// The frame's displays, or when it names none the one RenderMan renderers write by default:
+// an RGBA TIFF named after the scene (`stem`.tif).
+std::vector<DisplaySpec> displays_or_default(const Options& options, const std::string& stem);
 
 // A deepexr display: the frame's deep pixels as a tiled deep OpenEXR (deep_writer.cpp).
 void write_deep_display(const FrameImage& image, const DisplaySpec& display, const Options& options,

@@ -24,17 +24,24 @@ std::vector<PixelRect> make_buckets(const PixelRect& image, int bw, int bh) {
   return out;
 }
 
+// The image the frame's tiles are placed into: its displays' encodings, or its float pixels.
+static FrameImage frame_image(const Scene& scene, const RenderSettings& settings) {
+  const PixelRect rect = scene.camera.image_rect();
+  const int aov_floats = scene.options.aov_floats();
+  if (!settings.displays.empty())
+    return FrameImage::for_displays(rect, aov_floats, settings.displays, scene.options);
+  const auto& displays = scene.options.displays;
+  return FrameImage(rect, aov_floats, wants_deep(displays),
+                    settings.keep_depth || wants_depth(displays));
+}
+
 FrameResult render_frame(const Scene& scene, const RenderSettings& settings) {
   auto t0 = std::chrono::steady_clock::now();
   const Limits& L = scene.options.limits;
   int bw = settings.bucket_size.value_or(L.bucket_w),
       bh = settings.bucket_size.value_or(L.bucket_h);
-  const auto& displays = scene.options.displays;
-  FrameResult result{FrameImage(scene.camera.image_rect(), scene.options.aov_floats(),
-                                wants_deep(displays), settings.keep_depth || wants_depth(displays)),
-                     {},
-                     0,
-                     0};
+  FrameResult result;
+  result.image = frame_image(scene, settings);
   std::vector<PixelRect> buckets = make_buckets(scene.camera.image_rect(), bw, bh);
   result.buckets = static_cast<int>(buckets.size());
   FrameSetup setup(scene);

@@ -5,7 +5,7 @@
 #include <optional>
 #include <vector>
 
-#include "common/image/tile.h"
+#include "common/image/frame_image.h"
 #include "common/reyes/bucket_renderer.h"
 #include "common/scene/scene.h"
 
@@ -29,6 +29,10 @@ struct RenderSettings {
   bool cull_hidden = true;
   // The frame's image keeps each pixel's depth even when no display writes it (tests).
   bool keep_depth = false;
+  // The displays the frame will be written as, each named by its file's path: given, the
+  // frame's image keeps only their pixels, in their files' own types
+  // (FrameImage::for_displays); empty: its float pixels.
+  std::vector<DisplaySpec> displays;
   // The texture layer of the process (one per render or worker); nullptr: render_frame makes
   // one for the frame.
   TextureLayer* textures = nullptr;

@@ -1,4 +1,4 @@
-#include "common/image/tile.h"
+#include "common/image/frame_image.h"
 
 #include <algorithm>
 #include <limits>
@@ -13,6 +13,25 @@ FrameImage::FrameImage(const PixelRect& rect, int aov_floats, bool deep, bool de
       aov_(size_t(rect.width()) * rect.height() * aov_floats, 0.0f),
       keeps_deep_(deep) {}
 
+FrameImage FrameImage::for_displays(const PixelRect& rect, int aov_floats,
+                                    const std::vector<DisplaySpec>& displays,
+                                    const Options& options) {
+  FrameImage f;
+  f.rect_ = rect;
+  f.aov_floats_ = aov_floats;
+  f.keeps_deep_ = wants_deep(displays);
+  for (const DisplaySpec& d : displays)
+    if (d.is_deep())
+      f.encoded_.emplace_back();
+    else
+      f.encoded_.emplace_back(std::in_place, d, options, rect, aov_floats, d.name);
+  return f;
+}
+
+const EncodedDisplay* FrameImage::encoded(size_t index) const {
+  return index < encoded_.size() && encoded_[index] ? &*encoded_[index] : nullptr;
+}
+
 DeepPixels FrameImage::deep() const {
   if (!keeps_deep_) return {};
   return stitch_deep(rect_, deep_tiles_);
@@ -26,6 +45,14 @@ void FrameImage::place(Tile&& t) {
 
 void FrameImage::place(const Tile& t) {
   if (keeps_deep_ && !t.deep.empty()) deep_tiles_.push_back(t.deep);
+  if (!rgba_.empty()) place_floats(t);
+  const PixelView view{t.rect, t.rgba.data(), t.z.empty() ? nullptr : t.z.data(),
+                       t.aov.empty() ? nullptr : t.aov.data(), t.aov_floats};
+  for (auto& e : encoded_)
+    if (e) e->place(view);
+}
+
+void FrameImage::place_floats(const Tile& t) {
   const int W = rect_.width();
   for (int y = t.rect.y0; y < t.rect.y1; ++y) {
     if (y < rect_.y0 || y >= rect_.y1) continue;
