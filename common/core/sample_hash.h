@@ -18,11 +18,16 @@ inline uint32_t mix32(uint32_t h) {
 
 inline uint32_t hash_combine(uint32_t seed, uint32_t v) { return mix32(seed ^ (v + 0x9e3779b9U)); }
 
+// sample_hash in two parts, for loops over a pixel's samples: the pixel's, then a sample's.
+inline uint32_t pixel_hash(uint32_t seed, int x, int y) {
+  return hash_combine(hash_combine(seed, static_cast<uint32_t>(x)), static_cast<uint32_t>(y));
+}
+inline uint32_t sample_hash_in(uint32_t pixel, uint32_t index, uint32_t dim) {
+  return hash_combine(hash_combine(pixel, index), dim);
+}
+
 inline uint32_t sample_hash(uint32_t seed, int x, int y, uint32_t index, uint32_t dim) {
-  uint32_t h = hash_combine(seed, static_cast<uint32_t>(x));
-  h = hash_combine(h, static_cast<uint32_t>(y));
-  h = hash_combine(h, index);
-  return hash_combine(h, dim);
+  return sample_hash_in(pixel_hash(seed, x, y), index, dim);
 }
 
 // Uniform in [0, 1) with 24 bits, exactly representable in float.

@@ -116,10 +116,11 @@ float DisplayEncoder::value(const PixelView& src, size_t p, int c) const {
   return v;
 }
 
-// Value v of file channel c at raster pixel (x, y), as value o of dst: a float as it is; an
+// Value v of file channel c of a pixel, as value o of dst: a float as it is; an
 // integer depth clamped; anything else quantized with its dither (integers through a 16-bit
 // value, as they always were).
-void DisplayEncoder::store(float v, int channel, int x, int y, int c, void* dst, size_t o) const {
+// `pixel`: the pixel's pixel_hash (sample_hash.h), the dither's first part.
+void DisplayEncoder::store(float v, int channel, uint32_t pixel, int c, void* dst, size_t o) const {
   if (as_float_) {
     static_cast<float*>(dst)[o] = v;
     return;
@@ -130,8 +131,8 @@ void DisplayEncoder::store(float v, int channel, int x, int y, int c, void* dst,
   } else {
     float dither = 0.0f;
     if (q_.dither != 0.0f) {
-      const float u = to_unit_float(sample_hash(seed_, x, y, static_cast<uint32_t>(c), 7));
-      dither = q_.dither * (2.0f * u - 1.0f);
+      const uint32_t h = sample_hash_in(pixel, static_cast<uint32_t>(c), 7);
+      dither = q_.dither * (2.0f * to_unit_float(h) - 1.0f);
     }
     qv = std::clamp(std::round(q_.zero + (q_.one - q_.zero) * v + dither), q_.min, q_.max);
   }
@@ -151,7 +152,8 @@ void DisplayEncoder::encode(const PixelView& src, int y0, int y1, void* dst) con
     for (int x = xa; x < xb; ++x) {
       const size_t p = size_t(y - src.rect.y0) * src.rect.width() + (x - src.rect.x0);
       const size_t o = (size_t(y - frame_.y0 - y0) * W + (x - frame_.x0)) * C;
-      for (int c = 0; c < C; ++c) store(value(src, p, c), channels_[c], x, y, c, dst, o + c);
+      const uint32_t pixel = pixel_hash(seed_, x, y);  // the dither's, once for its channels
+      for (int c = 0; c < C; ++c) store(value(src, p, c), channels_[c], pixel, c, dst, o + c);
     }
 }
 

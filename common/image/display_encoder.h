@@ -53,7 +53,7 @@ class DisplayEncoder {
   uint32_t seed_ = 0;
   float gain_ = 1.0f, gamma_ = 1.0f, inv_gamma_ = 1.0f;
   float value(const PixelView& src, size_t p, int c) const;
-  void store(float v, int channel, int x, int y, int c, void* dst, size_t o) const;
+  void store(float v, int channel, uint32_t pixel, int c, void* dst, size_t o) const;
 };
 
 // A display's pixels held in its file's own type for the whole frame (4 bytes a pixel for

@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include "common/reyes/pixel_filter.h"
 
@@ -42,13 +43,15 @@ float pixel_depth(const SampleBuffer& sb, size_t first, int count, DepthFilter f
 struct SampleWeights {
   int apron, taps;
   size_t count;
-  std::vector<float> wx, wy;
+  // count * taps each, every value written before it is read (no zero fill first: at 32x32
+  // pixels of 4x4 samples and 3 taps they are 440 KB a bucket).
+  std::unique_ptr<float[]> wx, wy;
   // With at most 64 samples a pixel: reach[tx * taps + ty] has bit k set unless sample k
   // of every pixel weighs 0 for the output pixel at that offset (outside the filter's
   // support: a narrow filter reaches part of a neighbour's strata only). Empty: all weigh.
   std::vector<uint64_t> reach;
-  const float* x(int t) const { return &wx[size_t(t) * count]; }
-  const float* y(int t) const { return &wy[size_t(t) * count]; }
+  const float* x(int t) const { return wx.get() + size_t(t) * count; }
+  const float* y(int t) const { return wy.get() + size_t(t) * count; }
 };
 
 // Which of the n strata along an axis can hold a sample within the filter's half-width h of
@@ -80,8 +83,9 @@ SampleWeights sample_weights(const SampleBuffer& sb, const FilterSpec& filter) {
   const SampleLayout& L = sb.layout();
   const int S = L.per_pixel();
   SampleWeights W{filter_apron(filter), 2 * filter_apron(filter) + 1, L.count(), {}, {}, {}};
-  W.wx.resize(W.count * W.taps);
-  W.wy.resize(W.count * W.taps);
+  const size_t n = W.count * W.taps;
+  W.wx = std::make_unique_for_overwrite<float[]>(n);
+  W.wy = std::make_unique_for_overwrite<float[]>(n);
   const PixelRect& R = L.region;
   for (int t = 0; t < W.taps; ++t)  // the offsets first, then their weights at once
     for (int qy = R.y0; qy < R.y1; ++qy)
@@ -93,16 +97,17 @@ SampleWeights sample_weights(const SampleBuffer& sb, const FilterSpec& filter) {
           W.wy[t * W.count + base + k] = sb.y()[base + k] - cy;
         }
       }
-  filter_weights_1d(filter.kind, filter.xwidth, W.wx.data(), W.wx.data(), W.wx.size());
-  filter_weights_1d(filter.kind, filter.ywidth, W.wy.data(), W.wy.data(), W.wy.size());
+  filter_weights_1d(filter.kind, filter.xwidth, W.wx.get(), W.wx.get(), n);
+  filter_weights_1d(filter.kind, filter.ywidth, W.wy.get(), W.wy.get(), n);
   if (S <= 64) W.reach = reach_masks(L, filter, W.apron);
   return W;
 }
 
 // The mean of each sample's alpha channels (in double, as it is weighted).
-std::vector<double> alpha_means(const SampleBuffer& sb) {
-  std::vector<double> a(sb.layout().count());
-  for (size_t i = 0; i < a.size(); ++i) {
+std::unique_ptr<double[]> alpha_means(const SampleBuffer& sb) {
+  const size_t n = sb.layout().count();
+  auto a = std::make_unique_for_overwrite<double[]>(n);
+  for (size_t i = 0; i < n; ++i) {
     const Color& al = sb.alpha(i);
     a[i] = (double(al.r) + al.g + al.b) / 3.0;
   }
@@ -113,8 +118,8 @@ std::vector<double> alpha_means(const SampleBuffer& sb) {
 // alpha, sum[4] the weights, aov[] the AOV floats. Samples are visited in a fixed order and
 // a zero weight adds nothing (not even a NaN colour's), without a branch per sample (the
 // sums start at +0, so adding +0 leaves them exactly as they are).
-void filter_sums(const SampleBuffer& sb, const SampleWeights& W, const std::vector<double>& alpha,
-                 int x, int y, double sum[5], std::vector<double>& aov) {
+void filter_sums(const SampleBuffer& sb, const SampleWeights& W, const double* alpha, int x, int y,
+                 double sum[5], std::vector<double>& aov) {
   const SampleLayout& L = sb.layout();
   const int S = L.per_pixel(), F = sb.aov_floats();
   for (int qy = y - W.apron; qy <= y + W.apron; ++qy)
@@ -165,7 +170,7 @@ Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterS
   const float hx = 0.5f * filter.xwidth, hy = 0.5f * filter.ywidth;
   const bool tiny = hx < 0.5f / L.xs && hy < 0.5f / L.ys;  // narrower than a stratum
   const SampleWeights W = tiny ? SampleWeights{} : sample_weights(sb, filter);
-  const std::vector<double> alpha = tiny ? std::vector<double>{} : alpha_means(sb);
+  const std::unique_ptr<double[]> alpha = tiny ? nullptr : alpha_means(sb);
   size_t out = 0;
   for (int y = bucket.y0; y < bucket.y1; ++y)
     for (int x = bucket.x0; x < bucket.x1; ++x, ++out) {
@@ -175,7 +180,7 @@ Tile resolve_tile(const SampleBuffer& sb, const PixelRect& bucket, const FilterS
       // Depth: from the samples inside the pixel itself.
       const size_t own = L.pixel_base(x, y);
       const float depth = pixel_depth(sb, own, S, depth_filter);
-      if (!tiny) filter_sums(sb, W, alpha, x, y, sum, aov_sum);
+      if (!tiny) filter_sums(sb, W, alpha.get(), x, y, sum, aov_sum);
       double wsum = sum[4], r = sum[0], g = sum[1], b = sum[2], a = sum[3];
       if (tiny || std::abs(wsum) < 1e-12) {
         // A filter narrower than the sample spacing: the nearest sample to the centre.
