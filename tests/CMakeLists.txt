@@ -95,7 +95,10 @@ find_program(REYES_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME farm_processes
          COMMAND ${REYES_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/farm/farm_test.py
                  $<TARGET_FILE_DIR:reyes> ${PROJECT_SOURCE_DIR}/scenes)
-set_tests_properties(farm_processes PROPERTIES TIMEOUT 1500)
+# The longest test by far (its farms wait on leases and heartbeats: 190 s in a release build,
+# 515 s under ASan): a high COST makes a fresh ctest (no timing history yet, as in CI) start it
+# first, so the rest of the suite runs beside it instead of after it.
+set_tests_properties(farm_processes PROPERTIES TIMEOUT 1500 COST 1000)
 # Issue 14 item 4: scenes that raise their own limits are analysed in a capped child process;
 # the coordinator stays small and a restart does not analyse them again. Not in sanitizer
 # builds: their shadow memory needs an unlimited address space, so the memory cap is off.
