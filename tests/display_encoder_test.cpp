@@ -116,7 +116,8 @@ TEST_F(DisplayEncoderFiles, TilesPlacedInAnyOrderGiveTheWholeFramesBytes) {
   for (const Tile& t : tiles) floats.place(t);
   std::shuffle(tiles.begin(), tiles.end(), rng);
   for (Tile& t : tiles) encoded.place(std::move(t));
-  EXPECT_TRUE(encoded.rgba().empty());  // no float pixels kept
+  EXPECT_FALSE(encoded.has_floats());  // no float pixels kept
+  EXPECT_TRUE(encoded.rgba().empty());
   for (size_t i = 0; i < displays.size(); ++i) {
     const auto whole = dir_ / ("whole-" + displays[i].name);
     write_display(floats, i, displays[i], opt, whole.string());

@@ -20,6 +20,7 @@ FrameImage FrameImage::for_displays(const PixelRect& rect, int aov_floats,
   f.rect_ = rect;
   f.aov_floats_ = aov_floats;
   f.keeps_deep_ = wants_deep(displays);
+  f.for_displays_ = true;
   for (const DisplaySpec& d : displays)
     if (d.is_deep())
       f.encoded_.emplace_back();
@@ -45,7 +46,7 @@ void FrameImage::place(Tile&& t) {
 
 void FrameImage::place(const Tile& t) {
   if (keeps_deep_ && !t.deep.empty()) deep_tiles_.push_back(t.deep);
-  if (!rgba_.empty()) place_floats(t);
+  if (has_floats()) place_floats(t);
   const PixelView view{t.rect, t.rgba.data(), t.z.empty() ? nullptr : t.z.data(),
                        t.aov.empty() ? nullptr : t.aov.data(), t.aov_floats};
   for (auto& e : encoded_)

@@ -39,6 +39,8 @@ class FrameImage {
   const std::vector<float>& aov() const { return aov_; }
   // for_displays: display `index`'s encoded pixels (null for a deep display); else null.
   const EncodedDisplay* encoded(size_t index) const;
+  // Whether the frame holds its float pixels (not made by for_displays).
+  bool has_floats() const { return !for_displays_; }
 
  private:
   PixelRect rect_;
@@ -47,6 +49,7 @@ class FrameImage {
   std::vector<float> aov_;
   bool keeps_deep_ = false;
   std::vector<DeepPixels> deep_tiles_;
+  bool for_displays_ = false;
   std::vector<std::optional<EncodedDisplay>> encoded_;  // for_displays: one per display
   void place_floats(const Tile& tile);
 };

@@ -104,7 +104,7 @@ void write_image_file(const FrameImage& image, const EncodedDisplay* encoded, co
     };
     err = write_rows(enc, path, rows, encoded->rows(0));
   } else {
-    if (image.rgba().empty())
+    if (!image.has_floats())
       throw std::runtime_error(path + ": the frame was encoded for other files than this one");
     const DisplayEncoder enc(d, opt, image.rect(), image.aov_floats(), path);
     const PixelView whole{image.rect(), image.rgba().data(),

@@ -42,7 +42,7 @@ void shade_grid(const Scene& scene, const Piece& piece, uint32_t frame_seed, Gri
   ctx.perspective = scene.camera.perspective();
   ctx.camera = &scene.camera;
   ctx.spaces = &scene.spaces;
-  ctx.camera_from_object = prim.camera_from_object;
+  ctx.camera_from_object = prim.object_to_camera();
   ctx.flip_normals = prim.shape->flip_normal;
   ctx.seed = piece_seed(scene, piece, frame_seed);
   ctx.loop_limit = scene.options.limits.shader_loop;

@@ -54,6 +54,10 @@ void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes,
       "Disk",   "Torus", "Patch",    "PatchMesh",   "NuPatch"};
   const bool parametric = kParametric.count(req.name) != 0;
   std::shared_ptr<const Attributes> attrs = gs.attrs;
+  const auto placed = std::make_shared<const Mat4>(gs.ctm);
+  auto& prims = st_->primitives;
+  if (prims.capacity() < prims.size() + shapes.size())  // a mesh's patches at once, amortized
+    prims.reserve(std::max(prims.size() + shapes.size(), 2 * prims.capacity()));
   for (const auto& s : shapes) {
     if (drop_if_nonfinite(*s, req)) continue;
     s->flip_normal = flip;
@@ -63,7 +67,7 @@ void SceneBuilder::add_shapes(const std::vector<std::shared_ptr<Shape>>& shapes,
     p.attrs = attrs;
     p.maybe_transparent = attrs->maybe_transparent();
     p.loc = req.loc;
-    p.camera_from_object = gs.ctm;
+    p.camera_from_object = placed;
     for (const ShapeVar& v : s->vars)
       if (v.name == "Os") p.maybe_transparent = true;
     // A solid's surfaces are kept or dropped per sample by the A-buffer (solids.h).

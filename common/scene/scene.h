@@ -20,8 +20,14 @@ struct ScenePrimitive {
   std::vector<std::shared_ptr<const Shape>> keys;
   std::vector<float> times;
   bool moves() const { return keys.size() > 1; }
-  SourceLoc loc;                 // where the scene made it, for error messages
-  Mat4 camera_from_object{1.0};  // the transform it was made with ("object" space)
+  SourceLoc loc;  // where the scene made it, for error messages
+  // The transform it was made with ("object" space), shared by the primitives one request
+  // made (a patch mesh's thousands of patches: 128 bytes each otherwise); null: the identity.
+  std::shared_ptr<const Mat4> camera_from_object;
+  const Mat4& object_to_camera() const {
+    static const Mat4 kIdentity{1.0};
+    return camera_from_object ? *camera_from_object : kIdentity;
+  }
   std::shared_ptr<const Attributes> attrs;
   // Whether any sample of this primitive can be less than fully opaque (A-buffer needed).
   bool maybe_transparent = false;
